@@ -1,0 +1,113 @@
+//! Serial chains in standard (distal) Denavit–Hartenberg form.
+//!
+//! Link `i` (1-based, as in the exam) carries frame `i`; frame 0 is the base. The transform
+//! from frame `i−1` to frame `i` is
+//!
+//! ```text
+//! A_i = Rot_z(θ_i) · Trans_z(d_i) · Trans_x(a_i) · Rot_x(α_i)
+//! ```
+//!
+//! and joint `i` acts along/about `z_{i−1}`. For a revolute joint `θ_i = q_i + theta`
+//! (`theta` is the joint offset) and `d_i = d`; for a prismatic one `d_i = q_i + d` and
+//! `θ_i = theta`. A planar nR arm is the special case `α_i = 0, d_i = 0, a_i = l_i`.
+
+use crate::error::{ensure_finite, OracleError, Result};
+use crate::scalar::Real;
+use serde::{Deserialize, Serialize};
+
+/// The kind of joint `i`, acting on axis `z_{i−1}`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Joint {
+    /// Revolute: `q_i` adds to `θ_i`.
+    #[serde(rename = "R")]
+    Revolute,
+    /// Prismatic: `q_i` adds to `d_i`.
+    #[serde(rename = "P")]
+    Prismatic,
+}
+
+/// One row of the DH table. `theta` is the offset of a revolute joint (its full value for a
+/// prismatic one); `d` is the offset of a prismatic joint (its full value for a revolute one).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DhLink {
+    #[serde(rename = "type")]
+    pub joint: Joint,
+    pub alpha: f64,
+    pub a: f64,
+    #[serde(default)]
+    pub d: f64,
+    #[serde(default)]
+    pub theta: f64,
+}
+
+impl DhLink {
+    pub fn revolute(alpha: f64, a: f64, d: f64, theta_offset: f64) -> Self {
+        DhLink { joint: Joint::Revolute, alpha, a, d, theta: theta_offset }
+    }
+    pub fn prismatic(alpha: f64, a: f64, d_offset: f64, theta: f64) -> Self {
+        DhLink { joint: Joint::Prismatic, alpha, a, d: d_offset, theta }
+    }
+    /// `(θ_i, d_i)` at joint value `q_i`.
+    pub fn theta_d<T: Real>(&self, q: T) -> (T, T) {
+        match self.joint {
+            Joint::Revolute => (q + self.theta, T::from(self.d)),
+            Joint::Prismatic => (T::from(self.theta), q + self.d),
+        }
+    }
+}
+
+/// A serial chain: the DH rows of links `1..=n`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "Vec<DhLink>", into = "Vec<DhLink>")]
+pub struct Chain {
+    links: Vec<DhLink>,
+}
+
+impl Chain {
+    /// A chain from its DH rows; every parameter must be finite and there must be a link.
+    pub fn new(links: Vec<DhLink>) -> Result<Self> {
+        if links.is_empty() {
+            return Err(OracleError::Physical {
+                what: "chain".into(),
+                why: "a chain needs at least one link".into(),
+            });
+        }
+        for (i, l) in links.iter().enumerate() {
+            ensure_finite(&format!("DH row of link {}", i + 1), &[l.alpha, l.a, l.d, l.theta])?;
+        }
+        Ok(Chain { links })
+    }
+
+    /// The planar nR arm with the given link lengths (`α = d = θ₀ = 0`, `a_i = l_i`).
+    pub fn planar(lengths: &[f64]) -> Result<Self> {
+        Chain::new(lengths.iter().map(|&l| DhLink::revolute(0.0, l, 0.0, 0.0)).collect())
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.links.len()
+    }
+
+    pub fn links(&self) -> &[DhLink] {
+        &self.links
+    }
+
+    /// Checks that a joint vector has `n` finite entries.
+    pub fn check_joints(&self, what: &str, q: &[f64]) -> Result<()> {
+        crate::error::ensure_len(what, self.dof(), q.len())?;
+        ensure_finite(what, q)
+    }
+}
+
+impl TryFrom<Vec<DhLink>> for Chain {
+    type Error = OracleError;
+    fn try_from(links: Vec<DhLink>) -> Result<Self> {
+        Chain::new(links)
+    }
+}
+
+impl From<Chain> for Vec<DhLink> {
+    fn from(c: Chain) -> Self {
+        c.links
+    }
+}

@@ -1,0 +1,138 @@
+//! Forward kinematics and geometric Jacobians of a DH [`Chain`].
+//!
+//! Conventions: all vectors in the base frame 0; the geometric Jacobian is `6×n` with the
+//! **linear rows first** (`v = J[0..3] q̇`) and the angular rows after (`ω = J[3..6] q̇`).
+//! Column `j` (joint `j+1`, axis `z_j`, origin `p_j` of frame `j`) of the Jacobian of a
+//! point `p` on link `k` is
+//!
+//! ```text
+//! revolute:  [ z_j × (p − p_j) ; z_j ]      prismatic: [ z_j ; 0 ]      (j < k)
+//! ```
+//!
+//! and zero for `j ≥ k` (joints after link `k` do not move it).
+
+use crate::chain::{Chain, DhLink};
+use crate::error::{ensure_finite, ensure_len, OracleError, Result};
+use crate::scalar::Real;
+use crate::vec3::{Mat3, Vec3};
+use faer::{Mat, MatMut};
+
+/// A rigid transform: frame orientation `rot` and origin `pos`, both in the base frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose<T> {
+    pub rot: Mat3<T>,
+    pub pos: Vec3<T>,
+}
+
+impl<T: Real> Pose<T> {
+    pub fn identity() -> Self {
+        Pose { rot: Mat3::identity(), pos: Vec3::zero() }
+    }
+    /// `self · other`.
+    pub fn compose(&self, other: &Pose<T>) -> Pose<T> {
+        Pose { rot: self.rot * other.rot, pos: self.pos + self.rot * other.pos }
+    }
+    /// Maps a point given in this frame's coordinates to the base frame.
+    pub fn apply(&self, point: Vec3<T>) -> Vec3<T> {
+        self.pos + self.rot * point
+    }
+    /// Axis `z` of the frame.
+    pub fn z(&self) -> Vec3<T> {
+        self.rot.col(2)
+    }
+}
+
+/// The DH transform `A_i(q_i) = Rot_z(θ) Trans_z(d) Trans_x(a) Rot_x(α)`.
+pub fn dh_transform<T: Real>(link: &DhLink, q: T) -> Pose<T> {
+    let (theta, d) = link.theta_d(q);
+    let (st, ct) = theta.sin_cos();
+    let (sa, ca) = (T::from(link.alpha.sin()), T::from(link.alpha.cos()));
+    let a = T::from(link.a);
+    let z = T::from(0.0);
+    Pose {
+        rot: Mat3([[ct, -st * ca, st * sa], [st, ct * ca, -ct * sa], [z, sa, ca]]),
+        pos: Vec3([ct * a, st * a, d]),
+    }
+}
+
+/// Frames `0..=n` in the base frame: `out[0]` is the identity, `out[i] = A_1 ⋯ A_i`.
+pub fn frames<T: Real>(chain: &Chain, q: &[T]) -> Vec<Pose<T>> {
+    let mut out = Vec::with_capacity(chain.dof() + 1);
+    let mut pose = Pose::identity();
+    out.push(pose);
+    for (link, &qi) in chain.links().iter().zip(q) {
+        pose = pose.compose(&dh_transform(link, qi));
+        out.push(pose);
+    }
+    out
+}
+
+/// Validated `f64` frames (length and finiteness of `q` checked).
+pub fn forward_kinematics(chain: &Chain, q: &[f64]) -> Result<Vec<Pose<f64>>> {
+    chain.check_joints("q", q)?;
+    Ok(frames(chain, q))
+}
+
+/// A point rigidly attached to link `link` (frame `link`, 0 = base), with coordinates
+/// `local` in that frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinkPoint {
+    pub link: usize,
+    pub local: Vec3<f64>,
+}
+
+/// Writes into `out` (6×n) the geometric Jacobian of point `p` (base frame) moving with
+/// link `link`, given the frames of the chain. Allocation-free.
+pub fn jacobian_into(chain: &Chain, frames: &[Pose<f64>], link: usize, p: Vec3<f64>, mut out: MatMut<'_, f64>) {
+    out.fill(0.0);
+    for j in 0..link.min(chain.dof()) {
+        let z = frames[j].z();
+        let (lin, ang) = match chain.links()[j].joint {
+            crate::chain::Joint::Revolute => (z.cross(p - frames[j].pos), z),
+            crate::chain::Joint::Prismatic => (z, Vec3::zero()),
+        };
+        for r in 0..3 {
+            out[(r, j)] = lin[r];
+            out[(r + 3, j)] = ang[r];
+        }
+    }
+}
+
+/// Geometric Jacobian (6×n, linear rows first, base frame) of the origin of frame `n`.
+pub fn jacobian(chain: &Chain, q: &[f64]) -> Result<Mat<f64>> {
+    let f = forward_kinematics(chain, q)?;
+    let n = chain.dof();
+    let mut j = Mat::zeros(6, n);
+    jacobian_into(chain, &f, n, f[n].pos, j.as_mut());
+    Ok(j)
+}
+
+/// Geometric Jacobian (6×n) of a point fixed on a link; the angular rows are the angular
+/// velocity of that link.
+pub fn point_jacobian(chain: &Chain, q: &[f64], point: LinkPoint) -> Result<Mat<f64>> {
+    if point.link > chain.dof() {
+        return Err(OracleError::Shape {
+            what: "link index of the point".into(),
+            expected: format!("0..={}", chain.dof()),
+            got: point.link.to_string(),
+        });
+    }
+    ensure_finite("point coordinates", &point.local.0)?;
+    let f = forward_kinematics(chain, q)?;
+    let p = f[point.link].apply(point.local);
+    let mut j = Mat::zeros(6, chain.dof());
+    jacobian_into(chain, &f, point.link, p, j.as_mut());
+    Ok(j)
+}
+
+/// Rows `rows` of a Jacobian (e.g. `0..2` for the planar linear velocity `(ẋ, ẏ)`).
+pub fn rows(j: &Mat<f64>, rows: std::ops::Range<usize>) -> Mat<f64> {
+    j.subrows(rows.start, rows.len()).to_owned()
+}
+
+/// Checks a vector has length `n` and finite entries, returning it as a [`Vec3`] for `n = 3`.
+pub fn vec3_from(what: &str, v: &[f64]) -> Result<Vec3<f64>> {
+    ensure_len(what, 3, v.len())?;
+    ensure_finite(what, v)?;
+    Ok(Vec3([v[0], v[1], v[2]]))
+}
