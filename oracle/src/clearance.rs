@@ -1,0 +1,198 @@
+//! Clearance between the kinematic skeleton of a chain and a spherical obstacle (a circle
+//! for a planar chain, which lives in the plane `z = 0`).
+//!
+//! # Skeleton
+//! Link `i` is the polyline `O_{i−1} → K_i → O_i` with `K_i = O_{i−1} + d_i z_{i−1}`: first
+//! along the joint axis by `d_i`, then along the common normal `x_i` by `a_i`
+//! (zero-length pieces are dropped). For the planar arm this is the segment `O_{i−1} O_i`.
+//!
+//! # Clearance and gradient
+//! With `P_m` the closest skeleton point to the centre `C`, `O_m = C + r u` the closest
+//! obstacle point and `u = (P_m − C)/‖P_m − C‖`,
+//!
+//! ```text
+//! H(q) = ‖P_m(q) − C‖ − r,        ∇H(q) = J_m(q)ᵀ u,
+//! ```
+//!
+//! where `J_m` is the (linear) Jacobian of `P_m` *held fixed on its link*. This gradient is
+//! exact (envelope theorem) when the closest point is unique and `P_m ≠ C`; at a tie the
+//! function `H` has a kink and [`Clearance::gradient`] returns
+//! [`OracleError::NonUniqueClosestPoint`]. `H ≤ 0` (contact or penetration) is reported in
+//! [`Clearance::in_contact`]; the formula for `∇H` still holds there while `P_m ≠ C`.
+//!
+//! The exam scales this gradient by ½ (its `nablaH = 0.5*Jm'*(pm−C)/norm(pm−C)`): that is a
+//! step-size choice of the exercise, applied in [`crate::exam::ex1`], never here.
+
+use crate::chain::Chain;
+use crate::error::{ensure_finite, OracleError, Result};
+use crate::kinematics::{forward_kinematics, point_jacobian, LinkPoint, Pose};
+use crate::vec3::Vec3;
+use faer::{Col, Mat};
+
+/// A sphere (a circle for planar chains: centre with `z = 0`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Obstacle {
+    pub center: Vec3<f64>,
+    pub radius: f64,
+}
+
+impl Obstacle {
+    pub fn new(center: Vec3<f64>, radius: f64) -> Result<Self> {
+        ensure_finite("obstacle centre", &center.0)?;
+        ensure_finite("obstacle radius", &[radius])?;
+        if radius < 0.0 {
+            return Err(OracleError::Physical { what: "obstacle".into(), why: format!("negative radius {radius}") });
+        }
+        Ok(Obstacle { center, radius })
+    }
+}
+
+/// The closest point of one straight piece of a link's skeleton to the obstacle centre.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PieceClosest {
+    /// The link the point is attached to (0 = base). A piece's start vertex `O_{i−1}` is
+    /// attributed to link `i−1`, to which it is rigidly fixed for any joint type.
+    pub point: LinkPoint,
+    /// The link whose skeleton the piece belongs to.
+    pub skeleton_link: usize,
+    /// Position on the piece, 0 at its start and 1 at its end.
+    pub t: f64,
+    /// The point in the base frame.
+    pub position: Vec3<f64>,
+    /// Its distance to the obstacle centre.
+    pub distance: f64,
+}
+
+/// Clearance of a configuration.
+#[derive(Clone, Debug)]
+pub struct Clearance {
+    /// For each link `1..=n`, its closest point (the best of its pieces).
+    pub per_link: Vec<PieceClosest>,
+    /// The global closest robot point `P_m`.
+    pub closest: PieceClosest,
+    /// The closest obstacle point `O_m = C + r u`.
+    pub obstacle_point: Vec3<f64>,
+    /// `H = ‖P_m − C‖ − r`.
+    pub clearance: f64,
+    /// `H ≤ 0`: the skeleton touches or enters the obstacle.
+    pub in_contact: bool,
+    /// Other skeleton points, distinct from `P_m`, at the same distance (within `tie_tol`).
+    pub ties: Vec<PieceClosest>,
+    obstacle: Obstacle,
+}
+
+/// Two distances closer than this (relative to `max(1, distance)`) are a tie; two points
+/// closer than this are the same point.
+pub const TIE_RTOL: f64 = 1e-9;
+
+fn closest_on_segment(a: Vec3<f64>, b: Vec3<f64>, c: Vec3<f64>) -> (f64, Vec3<f64>) {
+    let ab = b - a;
+    let len2 = ab.norm_squared();
+    let t = if len2 > 0.0 { ((c - a).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    (t, a + ab.scale(t))
+}
+
+/// The skeleton pieces of link `i` (1-based): `(start, end)` in base coordinates and in
+/// frame-`i` coordinates.
+fn pieces(chain: &Chain, frames: &[Pose<f64>], i: usize) -> Vec<([Vec3<f64>; 2], [Vec3<f64>; 2])> {
+    let link = chain.links()[i - 1];
+    let (prev, this) = (frames[i - 1], frames[i]);
+    let knee = prev.pos + prev.z().scale(this.pos.dot(prev.z()) - prev.pos.dot(prev.z()));
+    let to_local = |p: Vec3<f64>| this.rot.tr_mul(p - this.pos);
+    let _ = link;
+    let mut out = Vec::new();
+    for (s, e) in [(prev.pos, knee), (knee, this.pos)] {
+        if (e - s).norm() > 0.0 {
+            out.push(([s, e], [to_local(s), to_local(e)]));
+        }
+    }
+    if out.is_empty() {
+        // A zero-length link: its skeleton is the single point O_i.
+        out.push(([this.pos, this.pos], [Vec3::zero(), Vec3::zero()]));
+    }
+    out
+}
+
+/// Closest points between the skeleton of `chain` at `q` and `obstacle`.
+pub fn clearance(chain: &Chain, q: &[f64], obstacle: &Obstacle) -> Result<Clearance> {
+    let frames = forward_kinematics(chain, q)?;
+    let c = obstacle.center;
+    let mut per_link = Vec::with_capacity(chain.dof());
+    let mut candidates = Vec::new();
+    for i in 1..=chain.dof() {
+        let mut best: Option<PieceClosest> = None;
+        for (k, (world, local)) in pieces(chain, &frames, i).into_iter().enumerate() {
+            let (t, position) = closest_on_segment(world[0], world[1], c);
+            let point = if k == 0 && t == 0.0 {
+                LinkPoint { link: i - 1, local: Vec3::zero() }
+            } else {
+                LinkPoint { link: i, local: local[0] + (local[1] - local[0]).scale(t) }
+            };
+            let cand = PieceClosest { point, skeleton_link: i, t, position, distance: (position - c).norm() };
+            candidates.push(cand);
+            if best.is_none_or(|b| cand.distance < b.distance) {
+                best = Some(cand);
+            }
+        }
+        per_link.push(best.expect("every link has a piece"));
+    }
+    let closest = *per_link
+        .iter()
+        .min_by(|a, b| a.distance.total_cmp(&b.distance))
+        .expect("a chain has at least one link");
+    let tol = TIE_RTOL * closest.distance.max(1.0);
+    let mut ties: Vec<PieceClosest> = Vec::new();
+    for cand in candidates {
+        let distinct = (cand.position - closest.position).norm() > tol
+            && ties.iter().all(|t| (t.position - cand.position).norm() > tol);
+        if distinct && cand.distance - closest.distance <= tol {
+            ties.push(cand);
+        }
+    }
+    let d = closest.distance;
+    let u = if d > 0.0 { (closest.position - c).scale(1.0 / d) } else { Vec3::zero() };
+    let h = d - obstacle.radius;
+    Ok(Clearance {
+        per_link,
+        closest,
+        obstacle_point: c + u.scale(obstacle.radius),
+        clearance: h,
+        in_contact: h <= 0.0,
+        ties,
+        obstacle: *obstacle,
+    })
+}
+
+impl Clearance {
+    /// Unit vector `u = (P_m − C)/‖P_m − C‖`, if `P_m ≠ C` and the closest point is unique.
+    pub fn direction(&self) -> Result<Vec3<f64>> {
+        if let Some(t) = self.ties.first() {
+            return Err(OracleError::NonUniqueClosestPoint {
+                why: format!(
+                    "P_m = {:?} on link {} and {:?} on link {} are both at distance {:.12} from the centre",
+                    self.closest.position.0, self.closest.skeleton_link, t.position.0, t.skeleton_link, self.closest.distance
+                ),
+            });
+        }
+        let d = self.closest.distance;
+        if d <= TIE_RTOL * self.obstacle.radius.max(1.0) {
+            return Err(OracleError::NonUniqueClosestPoint {
+                why: "the skeleton passes through the obstacle centre: the direction of ∇H is undefined".into(),
+            });
+        }
+        Ok((self.closest.position - self.obstacle.center).scale(1.0 / d))
+    }
+
+    /// Linear Jacobian (3×n) of `P_m` held fixed on its link.
+    pub fn closest_point_jacobian(&self, chain: &Chain, q: &[f64]) -> Result<Mat<f64>> {
+        let j = point_jacobian(chain, q, self.closest.point)?;
+        Ok(j.subrows(0, 3).to_owned())
+    }
+
+    /// The exact gradient `∇H = J_mᵀ u` (n-vector); an error at a tie or at `P_m = C`.
+    pub fn gradient(&self, chain: &Chain, q: &[f64]) -> Result<Col<f64>> {
+        let u = self.direction()?;
+        let jm = self.closest_point_jacobian(chain, q)?;
+        Ok(Col::from_fn(chain.dof(), |j| (0..3).map(|r| jm[(r, j)] * u[r]).sum()))
+    }
+}

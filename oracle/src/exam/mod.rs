@@ -1,1 +1,7 @@
+//! The four exercises of the midterm, computed from fixtures by the general machinery.
 
+pub mod answers;
+pub mod ex1;
+pub mod fixture;
+
+pub use answers::{Answers, Value};

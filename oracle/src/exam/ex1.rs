@@ -1,0 +1,322 @@
+//! Exercise 1: Projected Gradient and Task Priority for a planar nR arm near a circular
+//! obstacle, computed from a fixture by the general DH, clearance and redundancy code.
+//!
+//! The exam's `nablaH = 0.5*Jm'*(pm−C)/norm(pm−C)` is half the exact gradient of
+//! `H = ‖P_m − C‖ − r`. The oracle keeps `∇H` exact ([`crate::clearance`]) and treats the ½
+//! as the exercise's step scaling, the fixture value `gradient_scale`: the PG step is
+//! `α₁ · gradient_scale · ∇H`.
+
+use super::answers::Answers;
+use super::fixture::Angle;
+use crate::chain::Chain;
+use crate::clearance::{clearance, Obstacle};
+use crate::error::{ensure_finite, ensure_len, OracleError, Result};
+use crate::kinematics::{forward_kinematics, jacobian, rows};
+use crate::redundancy::{projected_gradient, pseudoinverse_scaled, task_priority_two, RankPolicy};
+use crate::vec3::Vec3;
+use faer::{Col, Mat};
+use serde::{Deserialize, Serialize};
+
+/// The data of Exercise 1 (see `fixtures/ex1.toml`).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ex1Fixture {
+    pub robot: PlanarRobot,
+    pub obstacle: CircleObstacle,
+    pub task: Ex1Task,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanarRobot {
+    /// Link lengths `l_1 … l_n` (m).
+    pub link_lengths: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CircleObstacle {
+    /// Centre `C = (x, y)`.
+    pub center: Vec<f64>,
+    /// Radius `r`.
+    pub radius: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ex1Task {
+    /// Configuration `q₀` (rad).
+    pub q0: Vec<Angle>,
+    /// Desired end-effector velocity `v_e = (ẋ, ẏ)`.
+    pub ve: Vec<f64>,
+    /// PG step `α₁`.
+    pub alpha1: f64,
+    /// Case B gain `α₂` in `v_m,B = α₂ (1 − r/‖P_m − C‖)(P_m − C)`.
+    pub alpha2: f64,
+    /// Scaling of the exact `∇H` in the PG step (the exam uses ½).
+    pub gradient_scale: f64,
+}
+
+impl Ex1Fixture {
+    /// Reads `fixtures/ex1.toml`-style text.
+    pub fn from_toml(what: &str, text: &str) -> Result<Self> {
+        let f: Ex1Fixture = super::fixture::parse_toml(what, text)?;
+        f.validate()?;
+        Ok(f)
+    }
+
+    /// The exam's own data.
+    pub fn exam() -> Result<Self> {
+        let path = super::fixture::fixtures_dir().join("ex1.toml");
+        let f: Ex1Fixture = super::fixture::read_toml(&path)?;
+        f.validate()?;
+        Ok(f)
+    }
+
+    pub fn q0(&self) -> Vec<f64> {
+        self.task.q0.iter().map(|a| a.0).collect()
+    }
+
+    /// Checks shapes, finiteness and physical sense.
+    pub fn validate(&self) -> Result<()> {
+        let n = self.robot.link_lengths.len();
+        if n < 3 {
+            return Err(OracleError::Shape {
+                what: "robot.link_lengths".into(),
+                expected: "at least 3 links (a planar position task needs n > 2 for redundancy)".into(),
+                got: n.to_string(),
+            });
+        }
+        ensure_finite("robot.link_lengths", &self.robot.link_lengths)?;
+        if let Some(l) = self.robot.link_lengths.iter().find(|l| **l <= 0.0) {
+            return Err(OracleError::Physical { what: "robot.link_lengths".into(), why: format!("a link length must be positive, got {l}") });
+        }
+        ensure_len("task.q0", n, self.task.q0.len())?;
+        ensure_finite("task.q0", &self.q0())?;
+        ensure_len("obstacle.center", 2, self.obstacle.center.len())?;
+        ensure_finite("obstacle.center", &self.obstacle.center)?;
+        ensure_len("task.ve", 2, self.task.ve.len())?;
+        ensure_finite("task.ve", &self.task.ve)?;
+        ensure_finite("task.alpha1, alpha2, gradient_scale", &[self.task.alpha1, self.task.alpha2, self.task.gradient_scale])?;
+        ensure_finite("obstacle.radius", &[self.obstacle.radius])?;
+        if self.obstacle.radius < 0.0 {
+            return Err(OracleError::Physical { what: "obstacle.radius".into(), why: "negative radius".into() });
+        }
+        Ok(())
+    }
+}
+
+/// Every quantity the official MATLAB prints, plus the facts that answer item ii).
+#[derive(Clone, Debug)]
+pub struct Ex1Solution {
+    pub q0: Vec<f64>,
+    pub pe: Col<f64>,
+    pub pm: Col<f64>,
+    /// Closest obstacle point `O_m`.
+    pub om: Col<f64>,
+    /// Link (1-based) whose skeleton holds `P_m`.
+    pub pm_link: usize,
+    pub je: Mat<f64>,
+    pub jm: Mat<f64>,
+    pub clearance: f64,
+    /// Exact `∇H = J_mᵀ (P_m − C)/‖P_m − C‖`.
+    pub grad_h: Col<f64>,
+    /// The exam's `nablaH = gradient_scale · ∇H`.
+    pub nabla_h: Col<f64>,
+    pub je_pinv: Mat<f64>,
+    pub dq_pg: Col<f64>,
+    pub ve_check_pg: Col<f64>,
+    pub vm: Col<f64>,
+    pub pe_projector: Mat<f64>,
+    pub dq_tp_a: Col<f64>,
+    pub ve_check_a: Col<f64>,
+    pub vm_check_a: Col<f64>,
+    pub vm_b: Col<f64>,
+    pub dq_tp_b: Col<f64>,
+    pub ve_check_b: Col<f64>,
+    pub vm_check_b: Col<f64>,
+    pub vm_error_b: Col<f64>,
+    /// Rank of `J_m P_e`.
+    pub rank_jm_pe: usize,
+    /// `‖(I − B#B) P_e ∇H‖` with `B = J_m P_e`: zero iff TP with `v_m = J_m q̇_PG` returns `q̇_PG`.
+    pub hypothesis_residual: f64,
+    /// Cosine of the angle between `q̇_TP,A` and `q̇_PG`, and between `q̇_TP,B` and `q̇_PG`.
+    pub cos_a: f64,
+    pub cos_b: f64,
+    /// `‖q̇_TP,A − q̇_PG‖`, `‖q̇_TP,B − q̇_PG‖`.
+    pub diff_a: f64,
+    pub diff_b: f64,
+    /// Least-squares residual of the second task in case B over all `q̇` with `J_e q̇ = v_e`
+    /// (computed from the optimality conditions independently of the TP formula).
+    pub optimal_residual_b: f64,
+}
+
+fn col(v: &[f64]) -> Col<f64> {
+    Col::from_fn(v.len(), |i| v[i])
+}
+
+fn planar(p: Vec3<f64>) -> Col<f64> {
+    col(&p.0[..2])
+}
+
+fn cosine(a: &Col<f64>, b: &Col<f64>) -> f64 {
+    let dot: f64 = a.iter().zip(b.iter()).map(|(x, y)| x * y).sum();
+    dot / (a.norm_l2() * b.norm_l2())
+}
+
+/// Solves Exercise 1 for the fixture.
+pub fn solve(f: &Ex1Fixture) -> Result<Ex1Solution> {
+    f.validate()?;
+    let policy = RankPolicy::default();
+    let chain = Chain::planar(&f.robot.link_lengths)?;
+    let q0 = f.q0();
+    let frames = forward_kinematics(&chain, &q0)?;
+    let c = Vec3([f.obstacle.center[0], f.obstacle.center[1], 0.0]);
+    let obstacle = Obstacle::new(c, f.obstacle.radius)?;
+    let clr = clearance(&chain, &q0, &obstacle)?;
+    let grad_h = clr.gradient(&chain, &q0)?;
+    let je = rows(&jacobian(&chain, &q0)?, 0..2);
+    let jm = rows(&clr.closest_point_jacobian(&chain, &q0)?, 0..2);
+    let nabla_h = &grad_h * faer::Scale(f.task.gradient_scale);
+    let ve = col(&f.task.ve);
+
+    let pg = projected_gradient(je.as_ref(), &ve, f.task.alpha1, &nabla_h, policy)?;
+    let dq_pg = pg.qdot.clone();
+    let vm = &jm * &dq_pg;
+
+    let tp_a = task_priority_two(je.as_ref(), &ve, jm.as_ref(), &vm, policy)?;
+    let dq_tp_a = tp_a.qdot.clone();
+
+    let d = clr.closest.position - c;
+    let d2 = planar(d);
+    let vm_b = &d2 * faer::Scale(f.task.alpha2 * (1.0 - f.obstacle.radius / d.norm()));
+    let tp_b = task_priority_two(je.as_ref(), &ve, jm.as_ref(), &vm_b, policy)?;
+    let dq_tp_b = tp_b.qdot.clone();
+    let vm_check_b = &jm * &dq_tp_b;
+
+    // Hypothesis of "TP = PG": P_e ∇H in the row space of B = J_m P_e.
+    let b = &jm * &pg.projector;
+    let b_pinv = pseudoinverse_scaled("J_m P_e", b.as_ref(), crate::redundancy::frobenius(jm.as_ref()), policy)?;
+    let pe_grad = &pg.projector * &nabla_h;
+    let hyp = &pe_grad - &b_pinv.row_basis * (b_pinv.row_basis.transpose() * &pe_grad);
+
+    // Least-squares optimum of task 2 under task 1, from the optimality conditions:
+    // q̇ = J_e# v_e + P_e z, minimise ‖r − B z‖ with r = v_B − J_m J_e# v_e; the optimal
+    // residual is the component of r orthogonal to range(B), i.e. r − U_r U_rᵀ r.
+    let r = &vm_b - &jm * &pg.task_term;
+    let range_b = &b * &b_pinv.matrix; // orthogonal projector onto range(B)
+    let optimal_residual_b = (&r - &range_b * &r).norm_l2();
+
+    Ok(Ex1Solution {
+        q0: q0.clone(),
+        pe: planar(frames[frames.len() - 1].pos),
+        pm: planar(clr.closest.position),
+        om: planar(clr.obstacle_point),
+        pm_link: clr.closest.skeleton_link,
+        clearance: clr.clearance,
+        ve_check_pg: &je * &dq_pg,
+        ve_check_a: &je * &dq_tp_a,
+        vm_check_a: &jm * &dq_tp_a,
+        ve_check_b: &je * &dq_tp_b,
+        vm_error_b: &vm_b - &vm_check_b,
+        vm_check_b,
+        rank_jm_pe: b_pinv.rank,
+        hypothesis_residual: hyp.norm_l2(),
+        cos_a: cosine(&dq_tp_a, &dq_pg),
+        cos_b: cosine(&dq_tp_b, &dq_pg),
+        diff_a: (&dq_tp_a - &dq_pg).norm_l2(),
+        diff_b: (&dq_tp_b - &dq_pg).norm_l2(),
+        optimal_residual_b,
+        je_pinv: pg.pinv.matrix.clone(),
+        pe_projector: pg.projector.clone(),
+        grad_h,
+        nabla_h,
+        je,
+        jm,
+        dq_pg,
+        vm,
+        dq_tp_a,
+        vm_b,
+        dq_tp_b,
+    })
+}
+
+/// `x` in scientific notation, or "0 (round-off)" below `1e-12`.
+fn small(x: f64) -> String {
+    if x.abs() < 1e-12 { "0 (round-off)".into() } else { format!("{x:.3e}") }
+}
+
+/// Tolerance for "equal" in the answers to item ii) (relative to unit-size data).
+pub const SAME_TOL: f64 = 1e-9;
+
+impl Ex1Solution {
+    /// Item ii): do `q̇_TP` and `q̇_PG` have the same direction, and why — from the numbers.
+    pub fn item_ii(&self) -> String {
+        let same_a = self.diff_a <= SAME_TOL * self.dq_pg.norm_l2().max(1.0);
+        let parallel_b = self.cos_b >= 1.0 - SAME_TOL;
+        let mut s = String::new();
+        s.push_str(&format!(
+            "Case A (v_m = J_m q̇_PG): ‖q̇_TP,A − q̇_PG‖ = {}, cos∠(q̇_TP,A, q̇_PG) = {:.6}: {}.\n",
+            small(self.diff_a),
+            self.cos_a,
+            if same_a { "the same vector, hence the same direction" } else { "different vectors" }
+        ));
+        s.push_str(&format!(
+            "Why: TP returns q̇_PG exactly when P_e ∇H lies in the row space of J_m P_e; here the distance of P_e ∇H from that space is {} (rank J_m P_e = {}). \
+             This always holds when ∇H = J_mᵀu is the clearance gradient of P_m itself, since then P_e ∇H = (J_m P_e)ᵀ u; v_m = J_m q̇_PG is realisable together with v_e by construction.\n",
+            small(self.hypothesis_residual), self.rank_jm_pe
+        ));
+        s.push_str(&format!(
+            "Case B (v_m = α₂ (P_m − O_m)): cos∠(q̇_TP,B, q̇_PG) = {:.6}, ‖q̇_TP,B‖ = {:.4} vs ‖q̇_PG‖ = {:.4}: {}. \
+             The second task is not realisable under the first: its residual ‖v_m,B − J_m q̇_TP,B‖ = {:.4} equals the least-squares optimum {:.4} \
+             over all q̇ with J_e q̇ = v_e (the two tasks have m₁ + m₂ = {} {} n = {} and J_m P_e has rank {}).",
+            self.cos_b,
+            self.dq_tp_b.norm_l2(),
+            self.dq_pg.norm_l2(),
+            if parallel_b { "the same direction" } else { "different directions and magnitudes" },
+            self.vm_error_b.norm_l2(),
+            self.optimal_residual_b,
+            self.je.nrows() + self.jm.nrows(),
+            if self.je.nrows() + self.jm.nrows() > self.q0.len() { ">" } else { "≤" },
+            self.q0.len(),
+            self.rank_jm_pe
+        ));
+        s
+    }
+
+    /// Every answer, named as in the official MATLAB where it prints it.
+    pub fn answers(&self) -> Answers {
+        let mut a = Answers::default();
+        a.push("q0", "configuration (rad)", &col(&self.q0));
+        a.push("pe", "end-effector position P_e", &self.pe);
+        a.push("pm", "closest robot point P_m", &self.pm);
+        a.push("om", "closest obstacle point O_m", &self.om);
+        a.push("pm_link", "link whose skeleton holds P_m", self.pm_link);
+        a.push("Je", "end-effector Jacobian (planar rows x, y)", &self.je);
+        a.push("Jm", "Jacobian of P_m held on its link", &self.jm);
+        a.push("H", "clearance ‖P_m − C‖ − r", self.clearance);
+        a.push("gradH", "exact gradient J_mᵀ(P_m − C)/‖P_m − C‖", &self.grad_h);
+        a.push("nablaH", "exam's scaled gradient gradient_scale·∇H", &self.nabla_h);
+        a.push("Je_pinv", "pseudoinverse of J_e", &self.je_pinv);
+        a.push("dq_PG", "projected gradient command", &self.dq_pg);
+        a.push("ve_check", "J_e q̇_PG", &self.ve_check_pg);
+        a.push("vm", "velocity of P_m under q̇_PG", &self.vm);
+        a.push("Pe", "null-space projector I − J_e# J_e", &self.pe_projector);
+        a.push("vm_A", "second task velocity, case A", &self.vm);
+        a.push("dq_TP_A", "task priority command, case A", &self.dq_tp_a);
+        a.push("ve_check_A", "J_e q̇_TP,A", &self.ve_check_a);
+        a.push("vm_check_A", "J_m q̇_TP,A", &self.vm_check_a);
+        a.push("vm_B", "second task velocity, case B", &self.vm_b);
+        a.push("dq_TP_B", "task priority command, case B", &self.dq_tp_b);
+        a.push("ve_check_B", "J_e q̇_TP,B", &self.ve_check_b);
+        a.push("vm_check_B", "J_m q̇_TP,B", &self.vm_check_b);
+        a.push("vm_check_error_B", "residual v_m,B − J_m q̇_TP,B", &self.vm_error_b);
+        a.push("rank_JmPe", "rank of J_m P_e", self.rank_jm_pe);
+        a.push("hypothesis_residual", "distance of P_e ∇H from the row space of J_m P_e", self.hypothesis_residual);
+        a.push("cos_TP_A_PG", "cosine of the angle between q̇_TP,A and q̇_PG", self.cos_a);
+        a.push("cos_TP_B_PG", "cosine of the angle between q̇_TP,B and q̇_PG", self.cos_b);
+        a.push("optimal_residual_B", "least-squares optimum of task 2 under task 1", self.optimal_residual_b);
+        a.push("item_ii", "answer to item ii)", self.item_ii());
+        a
+    }
+}

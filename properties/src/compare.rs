@@ -1,0 +1,101 @@
+//! Comparing numbers with one tolerance policy and precise messages.
+//!
+//! Policy: `got` matches `expected` when `|got − expected| ≤ abs + rel·|expected|`, with
+//! `abs = rel · scale` where `scale` is the magnitude of the problem's data (e.g. the
+//! largest entry of the matrices involved, at least 1). Defaults: `rel = 1e-8`.
+
+use faer::{Col, Mat, MatRef};
+use proptest::test_runner::TestCaseError;
+
+/// Relative and absolute tolerance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tol {
+    pub rel: f64,
+    pub abs: f64,
+}
+
+impl Tol {
+    /// `rel` relative, `rel · max(scale, 1)` absolute.
+    pub fn scaled(rel: f64, scale: f64) -> Self {
+        Tol { rel, abs: rel * scale.abs().max(1.0) }
+    }
+    pub fn matches(&self, got: f64, expected: f64) -> bool {
+        got.is_finite() && approx::relative_eq!(got, expected, epsilon = self.abs, max_relative = self.rel)
+    }
+}
+
+impl Default for Tol {
+    fn default() -> Self {
+        Tol::scaled(1e-8, 1.0)
+    }
+}
+
+/// Largest absolute entry.
+pub fn max_abs(m: MatRef<'_, f64>) -> f64 {
+    let mut x: f64 = 0.0;
+    for j in 0..m.ncols() {
+        for i in 0..m.nrows() {
+            x = x.max(m[(i, j)].abs());
+        }
+    }
+    x
+}
+
+fn fmt_mat(m: MatRef<'_, f64>) -> String {
+    (0..m.nrows())
+        .map(|i| {
+            let row: Vec<String> = (0..m.ncols()).map(|j| format!("{:>12.6}", m[(i, j)])).collect();
+            format!("  [{}]", row.join(" "))
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Compares two matrices; on mismatch the message names the first differing entry and
+/// shows both matrices.
+pub fn mat_close(what: &str, got: MatRef<'_, f64>, expected: MatRef<'_, f64>, tol: Tol) -> Result<(), TestCaseError> {
+    if got.nrows() != expected.nrows() || got.ncols() != expected.ncols() {
+        return Err(TestCaseError::fail(format!(
+            "{what}: wrong shape: got {}×{}, expected {}×{}",
+            got.nrows(),
+            got.ncols(),
+            expected.nrows(),
+            expected.ncols()
+        )));
+    }
+    for j in 0..got.ncols() {
+        for i in 0..got.nrows() {
+            let (g, e) = (got[(i, j)], expected[(i, j)]);
+            if !tol.matches(g, e) {
+                return Err(TestCaseError::fail(format!(
+                    "{what}: entry ({i}, {j}) is {g:.9}, expected {e:.9} (difference {:.3e}, tolerance {:.1e} + {:.1e}·|expected|)\n got:\n{}\n expected:\n{}",
+                    g - e,
+                    tol.abs,
+                    tol.rel,
+                    fmt_mat(got),
+                    fmt_mat(expected)
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Compares two vectors (as n×1 matrices).
+pub fn col_close(what: &str, got: &Col<f64>, expected: &Col<f64>, tol: Tol) -> Result<(), TestCaseError> {
+    mat_close(what, got.as_mat(), expected.as_mat(), tol)
+}
+
+/// A vector as a column matrix.
+pub fn as_mat(c: &Col<f64>) -> Mat<f64> {
+    c.as_mat().to_owned()
+}
+
+/// Fails unless `cond`, with the message.
+pub fn ensure(cond: bool, msg: impl FnOnce() -> String) -> Result<(), TestCaseError> {
+    if cond {
+        Ok(())
+    } else {
+        Err(TestCaseError::fail(msg()))
+    }
+}

@@ -1,0 +1,34 @@
+//! The grading contract: traits a submission implements so that the theorems and checks
+//! can run against it. Every method has a default meaning "not implemented" (a value, not
+//! a panic), so a partial submission compiles and earns partial credit.
+
+pub mod redundancy;
+
+pub use redundancy::{ClearanceAnswer, Redundancy};
+
+/// Why a submission gave no answer.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Unavailable {
+    /// The method is not implemented (the trait's default).
+    NotImplemented,
+    /// The submission reported an error of its own.
+    Failed(String),
+}
+
+impl std::fmt::Display for Unavailable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Unavailable::NotImplemented => write!(f, "not implemented"),
+            Unavailable::Failed(why) => write!(f, "the submission reported an error: {why}"),
+        }
+    }
+}
+
+/// A submission's answer.
+pub type Answer<T> = Result<T, Unavailable>;
+
+impl From<oracle::OracleError> for Unavailable {
+    fn from(e: oracle::OracleError) -> Self {
+        Unavailable::Failed(e.to_string())
+    }
+}

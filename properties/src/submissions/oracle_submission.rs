@@ -1,0 +1,27 @@
+//! The oracle wrapped as a submission.
+
+use crate::contract::{Answer, ClearanceAnswer, Redundancy};
+use faer::{Col, Mat, MatRef};
+use oracle::chain::Chain;
+use oracle::clearance::{clearance, Obstacle};
+use oracle::redundancy::{self, RankPolicy};
+
+/// The reference implementation as a submission.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Oracle;
+
+impl Redundancy for Oracle {
+    fn pseudoinverse(&self, j: MatRef<'_, f64>) -> Answer<Mat<f64>> {
+        Ok(redundancy::pseudoinverse(j)?.matrix)
+    }
+    fn projected_gradient(&self, j: MatRef<'_, f64>, v: &Col<f64>, alpha: f64, grad: &Col<f64>) -> Answer<Col<f64>> {
+        Ok(redundancy::projected_gradient(j, v, alpha, grad, RankPolicy::default())?.qdot)
+    }
+    fn task_priority(&self, j1: MatRef<'_, f64>, v1: &Col<f64>, j2: MatRef<'_, f64>, v2: &Col<f64>) -> Answer<Col<f64>> {
+        Ok(redundancy::task_priority_two(j1, v1, j2, v2, RankPolicy::default())?.qdot)
+    }
+    fn clearance(&self, chain: &Chain, q: &[f64], obstacle: &Obstacle) -> Answer<ClearanceAnswer> {
+        let c = clearance(chain, q, obstacle)?;
+        Ok(ClearanceAnswer { clearance: c.clearance, closest_point: c.closest.position.0, gradient: c.gradient(chain, q)? })
+    }
+}

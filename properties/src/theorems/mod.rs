@@ -1,0 +1,35 @@
+//! The exam's results as theorems. Each function checks one claim on one generated case
+//! for any implementation of the contract, and returns a [`TestCaseError`] whose message
+//! says what failed; the strategies in [`crate::strategies`] generate only cases that
+//! satisfy the hypotheses.
+//!
+//! [`TestCaseError`]: proptest::test_runner::TestCaseError
+
+pub mod clearance;
+pub mod redundancy;
+
+use crate::contract::Answer;
+use proptest::test_runner::TestCaseError;
+
+/// The submission's answer, or a failure naming the method.
+pub fn answer<T>(method: &str, a: Answer<T>) -> Result<T, TestCaseError> {
+    a.map_err(|why| TestCaseError::fail(format!("{method}: {why}")))
+}
+
+/// Runs `check` on cases from `strategy` with a fixed seed and nothing persisted, and
+/// returns the shrunk counterexample with its message, `None` if every case passed, or
+/// an error if the run aborted (too many rejected cases).
+/// This is how the tests show that a wrong implementation is rejected by a theorem.
+pub fn falsify<St, F>(strategy: St, cases: u32, check: F) -> Result<Option<String>, String>
+where
+    St: proptest::strategy::Strategy,
+    St::Value: std::fmt::Debug,
+    F: Fn(&St::Value) -> Result<(), TestCaseError>,
+{
+    let mut runner = proptest::test_runner::TestRunner::new(crate::config::expect_failure(cases));
+    match runner.run(&strategy, |case| check(&case)) {
+        Ok(()) => Ok(None),
+        Err(proptest::test_runner::TestError::Fail(why, case)) => Ok(Some(format!("{why}\nminimal failing input: {case:#?}"))),
+        Err(proptest::test_runner::TestError::Abort(why)) => Err(format!("aborted: {why}")),
+    }
+}
