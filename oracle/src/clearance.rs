@@ -25,7 +25,7 @@
 
 use crate::chain::Chain;
 use crate::error::{ensure_finite, OracleError, Result};
-use crate::kinematics::{forward_kinematics, point_jacobian, LinkPoint, Pose};
+use crate::kinematics::{forward_kinematics, jacobian_into, point_jacobian, LinkPoint, Pose};
 use crate::vec3::Vec3;
 use faer::{Col, Mat};
 
@@ -76,8 +76,14 @@ pub struct Clearance {
     pub clearance: f64,
     /// `H ≤ 0`: the skeleton touches or enters the obstacle.
     pub in_contact: bool,
-    /// Other skeleton points, distinct from `P_m`, at the same distance (within `tie_tol`).
+    /// Other material points of the skeleton at the same distance as `P_m` (within
+    /// [`TIE_RTOL`]): distinct positions, or the same position on a part that moves
+    /// differently (e.g. a folded link lying on top of another). Non-empty means `H` has a
+    /// kink here and `∇H` does not exist.
     pub ties: Vec<PieceClosest>,
+    /// The local minima of the distance over the skeleton: the closest point of each piece,
+    /// except a vertex that the neighbouring piece beats (the candidates for `P_m`).
+    pub candidates: Vec<PieceClosest>,
     obstacle: Obstacle,
 }
 
@@ -95,11 +101,9 @@ fn closest_on_segment(a: Vec3<f64>, b: Vec3<f64>, c: Vec3<f64>) -> (f64, Vec3<f6
 /// The skeleton pieces of link `i` (1-based): `(start, end)` in base coordinates and in
 /// frame-`i` coordinates.
 fn pieces(chain: &Chain, frames: &[Pose<f64>], i: usize) -> Vec<([Vec3<f64>; 2], [Vec3<f64>; 2])> {
-    let link = chain.links()[i - 1];
     let (prev, this) = (frames[i - 1], frames[i]);
     let knee = prev.pos + prev.z().scale(this.pos.dot(prev.z()) - prev.pos.dot(prev.z()));
     let to_local = |p: Vec3<f64>| this.rot.tr_mul(p - this.pos);
-    let _ = link;
     let mut out = Vec::new();
     for (s, e) in [(prev.pos, knee), (knee, this.pos)] {
         if (e - s).norm() > 0.0 {
@@ -111,6 +115,28 @@ fn pieces(chain: &Chain, frames: &[Pose<f64>], i: usize) -> Vec<([Vec3<f64>; 2],
         out.push(([this.pos, this.pos], [Vec3::zero(), Vec3::zero()]));
     }
     out
+}
+
+/// `J_pᵀ u` for the material point `p` (the gradient of the distance of that branch).
+fn branch_gradient(chain: &Chain, frames: &[Pose<f64>], point: LinkPoint, u: Vec3<f64>) -> Vec<f64> {
+    let p = frames[point.link].apply(point.local);
+    let mut j = Mat::zeros(6, chain.dof());
+    jacobian_into(chain, frames, point.link, p, j.as_mut());
+    (0..chain.dof()).map(|k| (0..3).map(|r| j[(r, k)] * u[r]).sum()).collect()
+}
+
+/// Two candidates are the same material point when they are at the same place and their
+/// branches of `H` have the same gradient (so `H` has no kink between them).
+fn same_material_point(chain: &Chain, frames: &[Pose<f64>], a: &PieceClosest, b: &PieceClosest, u: Vec3<f64>) -> bool {
+    let tol = TIE_RTOL * a.distance.max(1.0);
+    if (a.position - b.position).norm() > tol {
+        return false;
+    }
+    if a.point == b.point {
+        return true;
+    }
+    let (ga, gb) = (branch_gradient(chain, frames, a.point, u), branch_gradient(chain, frames, b.point, u));
+    ga.iter().zip(&gb).all(|(x, y)| (x - y).abs() <= TIE_RTOL.sqrt() * (1.0 + x.abs()))
 }
 
 /// Closest points between the skeleton of `chain` at `q` and `obstacle`.
@@ -136,21 +162,35 @@ pub fn clearance(chain: &Chain, q: &[f64], obstacle: &Obstacle) -> Result<Cleara
         }
         per_link.push(best.expect("every link has a piece"));
     }
+    // A piece whose closest point is clamped to a vertex shared with the next (previous)
+    // piece, while that piece's closest point lies beyond the vertex, is not a local minimum
+    // of the distance over the skeleton: the neighbour is at least as close. Drop it.
+    let all = candidates;
+    let candidates: Vec<PieceClosest> = (0..all.len())
+        .filter(|&k| {
+            let c = &all[k];
+            let dominated_ahead = c.t == 1.0 && k + 1 < all.len() && all[k + 1].t > 0.0;
+            let dominated_behind = c.t == 0.0 && k > 0 && all[k - 1].t < 1.0;
+            !(dominated_ahead || dominated_behind)
+        })
+        .map(|k| all[k])
+        .collect();
     let closest = *per_link
         .iter()
         .min_by(|a, b| a.distance.total_cmp(&b.distance))
         .expect("a chain has at least one link");
-    let tol = TIE_RTOL * closest.distance.max(1.0);
-    let mut ties: Vec<PieceClosest> = Vec::new();
-    for cand in candidates {
-        let distinct = (cand.position - closest.position).norm() > tol
-            && ties.iter().all(|t| (t.position - cand.position).norm() > tol);
-        if distinct && cand.distance - closest.distance <= tol {
-            ties.push(cand);
-        }
-    }
     let d = closest.distance;
     let u = if d > 0.0 { (closest.position - c).scale(1.0 / d) } else { Vec3::zero() };
+    let tol = TIE_RTOL * d.max(1.0);
+    let mut ties: Vec<PieceClosest> = Vec::new();
+    for cand in &candidates {
+        if cand.distance - d <= tol
+            && !same_material_point(chain, &frames, &closest, cand, u)
+            && ties.iter().all(|t| !same_material_point(chain, &frames, t, cand, u))
+        {
+            ties.push(*cand);
+        }
+    }
     let h = d - obstacle.radius;
     Ok(Clearance {
         per_link,
@@ -159,11 +199,24 @@ pub fn clearance(chain: &Chain, q: &[f64], obstacle: &Obstacle) -> Result<Cleara
         clearance: h,
         in_contact: h <= 0.0,
         ties,
+        candidates,
         obstacle: *obstacle,
     })
 }
 
 impl Clearance {
+    /// Whether `cand` is the same material point as `P_m` (same place, same gradient).
+    pub fn same_material_point(&self, chain: &Chain, q: &[f64], cand: &PieceClosest) -> bool {
+        let frames = crate::kinematics::frames(chain, q);
+        let u = self.direction_unchecked();
+        same_material_point(chain, &frames, &self.closest, cand, u)
+    }
+
+    fn direction_unchecked(&self) -> Vec3<f64> {
+        let d = self.closest.distance;
+        if d > 0.0 { (self.closest.position - self.obstacle.center).scale(1.0 / d) } else { Vec3::zero() }
+    }
+
     /// Unit vector `u = (P_m − C)/‖P_m − C‖`, if `P_m ≠ C` and the closest point is unique.
     pub fn direction(&self) -> Result<Vec3<f64>> {
         if let Some(t) = self.ties.first() {

@@ -3,9 +3,9 @@
 //!
 //! # Rank policy
 //! Singular values are compared with a *scale* `s = max(σ_max(A), reference)`, where
-//! `reference` is the magnitude of the data the matrix was computed from (for the product
-//! `J₂ P₁` of Task Priority it is `‖J₂‖_F`, so that a product that is pure round-off is
-//! recognised as zero). Then
+//! `reference` is the magnitude of the data the matrix was computed from (for the products
+//! `J_i P_{i−1}` of Task Priority it is `max_k ‖J_k‖_F` over the whole stack, so that a
+//! product — or a task Jacobian — that is pure round-off is recognised as zero). Then
 //! - `σ_i ≤ zero_rtol · s` is a zero singular value (round-off), dropped;
 //! - `σ_i ≥ s / max_condition` is trusted and inverted;
 //! - anything in between has an ambiguous numerical rank and is an
@@ -223,13 +223,14 @@ pub struct TaskPriority {
 /// ```
 ///
 /// For two tasks this is the exam's `q̇ = J₁# v₁ + (J₂ P₁)# (v₂ − J₂ J₁# v₁)`. Each
-/// `J_i P_{i−1}` may be rank deficient (its rank is measured against `‖J_i‖_F`, see the
-/// module documentation); the first task is not required to be feasible.
+/// `J_i P_{i−1}` may be rank deficient (its rank is measured against `max_k ‖J_k‖_F`, see
+/// the module documentation); the first task is not required to be feasible.
 pub fn task_priority(tasks: &[Task], policy: RankPolicy) -> Result<TaskPriority> {
     let n = match tasks.first() {
         Some(t) => t.jacobian.ncols(),
         None => return Err(OracleError::Shape { what: "task stack".into(), expected: "at least one task".into(), got: "none".into() }),
     };
+    let reference = tasks.iter().map(|t| frobenius(t.jacobian.as_ref())).fold(0.0, f64::max);
     let mut qdot = Col::<f64>::zeros(n);
     let mut projector = Mat::<f64>::identity(n, n);
     let mut ranks = Vec::new();
@@ -240,7 +241,6 @@ pub fn task_priority(tasks: &[Task], policy: RankPolicy) -> Result<TaskPriority>
         check_len(&format!("task velocity v_{}", i + 1), t.jacobian.nrows(), t.velocity.nrows())?;
         finite_col(&format!("task velocity v_{}", i + 1), &t.velocity)?;
         let restricted = &t.jacobian * &projector;
-        let reference = frobenius(t.jacobian.as_ref());
         let pinv = pseudoinverse_scaled(&what, restricted.as_ref(), reference, policy)?;
         let residual = &t.velocity - &t.jacobian * &qdot;
         qdot = &qdot + &pinv.matrix * &residual;

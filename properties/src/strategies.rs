@@ -5,7 +5,8 @@
 //! floats. Hypotheses of the theorems are enforced here, with the bounds stated:
 //! - task Jacobians have full row rank with condition number `κ ≤` [`KAPPA_MAX`];
 //! - the numerical rank of `J₂ P₁` is unambiguous: every singular value is either
-//!   `≤ 1e-12 ·‖J₂‖_F` (structurally zero) or `≥` [`RANK_GAP`]` ·‖J₂‖_F`;
+//!   `≤ 1e-12 · s` (structurally zero) or `≥` [`RANK_GAP`]` · s`, with
+//!   `s = max(‖J₁‖_F, ‖J₂‖_F)` the scale Task Priority measures rank against;
 //! - clearance cases have a unique closest point, with the second-best *distinct*
 //!   candidate farther by at least [`TIE_MARGIN`], and `‖P_m − C‖ ≥ 0.05`.
 
@@ -145,11 +146,16 @@ pub struct TpCase {
     pub alpha: f64,
 }
 
+/// The scale against which the rank of `J₂ P₁` is measured: `max(‖J₁‖_F, ‖J₂‖_F)`.
+pub fn rank_scale(j1: &Mat<f64>, j2: &Mat<f64>) -> f64 {
+    frobenius(j1.as_ref()).max(frobenius(j2.as_ref())).max(1e-300)
+}
+
 fn unambiguous_rank(j2: &Mat<f64>, j1: &Mat<f64>) -> bool {
     let n = j1.ncols();
     let p1 = oracle::redundancy::pseudoinverse(j1.as_ref()).expect("full rank").null_projector();
     let b = j2 * &p1;
-    let scale = frobenius(j2.as_ref()).max(1e-300);
+    let scale = rank_scale(j1, j2);
     b.singular_values().expect("svd").iter().all(|&s| s <= 1e-12 * scale || s >= RANK_GAP * scale) && n > 0
 }
 
@@ -177,14 +183,14 @@ pub struct ClearanceCase {
     pub obstacle: Obstacle,
 }
 
-/// Distance from `c` to the second-best distinct per-link candidate minus the best.
+/// Distance of the nearest candidate that is another material point than `P_m`, minus
+/// the distance of `P_m`.
 fn tie_gap(case: &ClearanceCase) -> f64 {
     let clr = clearance(&case.chain, &case.q, &case.obstacle).expect("valid case");
-    let best = clr.closest;
-    clr.per_link
+    clr.candidates
         .iter()
-        .filter(|p| (p.position - best.position).norm() > 1e-9)
-        .map(|p| p.distance - best.distance)
+        .filter(|p| !clr.same_material_point(&case.chain, &case.q, p))
+        .map(|p| p.distance - clr.closest.distance)
         .fold(f64::INFINITY, f64::min)
 }
 

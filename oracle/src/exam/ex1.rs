@@ -196,7 +196,7 @@ pub fn solve(f: &Ex1Fixture) -> Result<Ex1Solution> {
 
     // Hypothesis of "TP = PG": P_e ∇H in the row space of B = J_m P_e.
     let b = &jm * &pg.projector;
-    let b_pinv = pseudoinverse_scaled("J_m P_e", b.as_ref(), crate::redundancy::frobenius(jm.as_ref()), policy)?;
+    let b_pinv = pseudoinverse_scaled("J_m P_e", b.as_ref(), crate::redundancy::frobenius(jm.as_ref()).max(crate::redundancy::frobenius(je.as_ref())), policy)?;
     let pe_grad = &pg.projector * &nabla_h;
     let hyp = &pe_grad - &b_pinv.row_basis * (b_pinv.row_basis.transpose() * &pe_grad);
 

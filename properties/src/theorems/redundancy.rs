@@ -5,7 +5,7 @@ use crate::compare::{col_close, ensure, mat_close, max_abs, Tol};
 use crate::contract::Redundancy;
 use crate::strategies::{PgCase, TpCase};
 use faer::{Col, Mat};
-use oracle::redundancy::{frobenius, RankPolicy};
+use oracle::redundancy::RankPolicy;
 use proptest::test_runner::TestCaseError;
 
 fn tol_for(j: &Mat<f64>, v: &Col<f64>) -> Tol {
@@ -85,7 +85,7 @@ pub fn tp_second_task_least_squares<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -
     col_close("(J₂ P₁)ᵀ (v₂ − J₂ q̇_TP) (optimality, must be 0)", &(b.transpose() * &e), &Col::zeros(b.ncols()), tol)?;
     let j1p = oracle::redundancy::pseudoinverse(c.j1.as_ref()).map_err(|e| TestCaseError::reject(e.to_string()))?.matrix;
     let d = &tp - &j1p * &c.v1;
-    let row_b = oracle::redundancy::pseudoinverse_scaled("J₂ P₁", b.as_ref(), frobenius(c.j2.as_ref()), RankPolicy::default())
+    let row_b = oracle::redundancy::pseudoinverse_scaled("J₂ P₁", b.as_ref(), crate::strategies::rank_scale(&c.j1, &c.j2), RankPolicy::default())
         .map_err(|e| TestCaseError::reject(e.to_string()))?
         .row_basis;
     let outside = &d - &row_b * (row_b.transpose() * &d);
@@ -94,7 +94,7 @@ pub fn tp_second_task_least_squares<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -
 
 /// `J₂` with its first row replaced by `uᵀ J₁` (a combination of the rows of `J₁`), so
 /// that the first row of `J₂ P₁` is zero up to round-off; with `B = J₂ P₁` and its
-/// singular values above the round-off level (`≥ RANK_GAP·‖J₂‖_F`, else the case is
+/// singular values above the round-off level (`≥ RANK_GAP·max(‖J₁‖_F, ‖J₂‖_F)`, else the case is
 /// rejected as ambiguous).
 fn rank_deficient_second_task(c: &TpCase) -> Result<(Mat<f64>, Mat<f64>, Vec<f64>), TestCaseError> {
     let p1 = oracle::redundancy::pseudoinverse(c.j1.as_ref()).map_err(|e| TestCaseError::reject(e.to_string()))?.null_projector();
@@ -104,7 +104,7 @@ fn rank_deficient_second_task(c: &TpCase) -> Result<(Mat<f64>, Mat<f64>, Vec<f64
         j2[(0, k)] = comb[k];
     }
     let b = &j2 * &p1;
-    let scale = frobenius(j2.as_ref()).max(1e-300);
+    let scale = crate::strategies::rank_scale(&c.j1, &j2);
     let sv = b.singular_values().map_err(|e| TestCaseError::reject(format!("{e:?}")))?;
     if sv.iter().any(|&x| x > 1e-12 * scale && x < crate::strategies::RANK_GAP * scale) {
         return Err(TestCaseError::reject("ambiguous rank"));

@@ -1,0 +1,76 @@
+//! Clearance on hand-made configurations: the exam's, ties, a folded arm, contact.
+
+use approx::assert_abs_diff_eq;
+use oracle::chain::Chain;
+use oracle::clearance::{clearance, Obstacle};
+use oracle::vec3::Vec3;
+use oracle::OracleError;
+use std::f64::consts::FRAC_PI_2;
+
+fn circle(x: f64, y: f64, r: f64) -> Obstacle {
+    Obstacle::new(Vec3([x, y, 0.0]), r).unwrap()
+}
+
+#[test]
+fn exam_configuration_has_its_closest_point_at_the_tip_of_link_2() {
+    let arm = Chain::planar(&[1.0; 3]).unwrap();
+    let q = [0.0, FRAC_PI_2, -FRAC_PI_2];
+    let c = clearance(&arm, &q, &circle(0.0, 2.0, 0.5)).unwrap();
+    assert_abs_diff_eq!(c.closest.position.0[0], 1.0, epsilon = 1e-15);
+    assert_abs_diff_eq!(c.closest.position.0[1], 1.0, epsilon = 1e-15);
+    assert!(c.ties.is_empty(), "the vertex shared by links 2 and 3 is one material point");
+    assert_abs_diff_eq!(c.clearance, 2f64.sqrt() - 0.5, epsilon = 1e-15);
+    let g = c.gradient(&arm, &q).unwrap();
+    assert_abs_diff_eq!(g[0], -2f64.sqrt(), epsilon = 1e-15);
+    assert_abs_diff_eq!(g[1], -0.5 * 2f64.sqrt(), epsilon = 1e-15);
+    assert_eq!(g[2], 0.0);
+}
+
+#[test]
+fn interior_closest_point_is_found_on_the_segment() {
+    let arm = Chain::planar(&[2.0]).unwrap();
+    let c = clearance(&arm, &[0.0], &circle(0.7, 1.0, 0.25)).unwrap();
+    assert_abs_diff_eq!(c.closest.position.0[0], 0.7, epsilon = 1e-15);
+    assert_abs_diff_eq!(c.clearance, 0.75, epsilon = 1e-15);
+    // Rotating the link up moves P_m towards C: ∂H/∂q = −0.7.
+    assert_abs_diff_eq!(c.gradient(&arm, &[0.0]).unwrap()[0], -0.7, epsilon = 1e-15);
+}
+
+#[test]
+fn symmetric_configuration_is_a_reported_tie() {
+    let arm = Chain::planar(&[1.0; 3]).unwrap();
+    let q = [FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2];
+    let c = clearance(&arm, &q, &circle(0.5, 0.5, 0.1)).unwrap();
+    assert_eq!(c.ties.len(), 2, "links 1, 2 and 3 are all at distance 0.5");
+    assert!(matches!(c.gradient(&arm, &q), Err(OracleError::NonUniqueClosestPoint { .. })));
+}
+
+#[test]
+fn folded_link_on_top_of_the_base_is_a_tie_at_one_position() {
+    // q₂ = π folds link 2 back onto link 1: its tip O₂ coincides with the base O₀ but moves.
+    let arm = Chain::planar(&[0.3, 0.3]).unwrap();
+    let q = [-0.54, std::f64::consts::PI];
+    let c = clearance(&arm, &q, &circle(0.0, 0.1, 0.1)).unwrap();
+    assert!(!c.ties.is_empty(), "O₀ (fixed) and O₂ (moving) are different material points");
+    assert!(c.gradient(&arm, &q).is_err());
+}
+
+#[test]
+fn contact_and_penetration_are_flagged() {
+    let arm = Chain::planar(&[2.0]).unwrap();
+    let c = clearance(&arm, &[0.0], &circle(1.0, 0.2, 0.5)).unwrap();
+    assert!(c.in_contact);
+    assert_abs_diff_eq!(c.clearance, -0.3, epsilon = 1e-15);
+    assert!(c.gradient(&arm, &[0.0]).is_ok(), "∇H exists while P_m ≠ C");
+    let through = clearance(&arm, &[0.0], &circle(1.0, 0.0, 0.5)).unwrap();
+    assert!(through.gradient(&arm, &[0.0]).is_err(), "P_m = C: no direction");
+}
+
+#[test]
+fn spatial_link_skeleton_goes_along_the_joint_axis_then_the_common_normal() {
+    // One link with d = 1 along z₀, then a = 1 along x₁: knee at (0, 0, 1).
+    let arm = Chain::new(vec![oracle::chain::DhLink::revolute(0.0, 1.0, 1.0, 0.0)]).unwrap();
+    let c = clearance(&arm, &[0.0], &Obstacle::new(Vec3([-0.5, 0.0, 1.0]), 0.1).unwrap()).unwrap();
+    assert_abs_diff_eq!(c.closest.distance, 0.5, epsilon = 1e-15);
+    assert_abs_diff_eq!(c.closest.position.0[2], 1.0, epsilon = 1e-15);
+}
