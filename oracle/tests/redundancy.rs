@@ -33,6 +33,7 @@ fn exam_case_b_product_has_rank_one_and_a_bounded_pseudoinverse() {
     }
     // Without a rank tolerance the round-off singular value would be inverted.
     let sigma2 = p.singular_values[1];
+    eprintln!("round-off singular value of J_m P_e: {sigma2:e}");
     if sigma2 > 0.0 {
         let naive = pseudoinverse_scaled("J_m P_e", b.as_ref(), 0.0, RankPolicy { zero_rtol: 0.0, max_condition: f64::INFINITY }).unwrap();
         assert!(max_abs(&naive.matrix) > 1e10, "naive pinv stays bounded: {}", max_abs(&naive.matrix));

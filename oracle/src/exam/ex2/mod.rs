@@ -1,0 +1,330 @@
+//! Exercise 2: the 2R spatial robot, computed by the general DH dynamics from a fixture.
+//!
+//! Every answer comes from the general machinery (Newton–Euler, CRBA, Christoffel symbols
+//! by automatic differentiation, numerical base parameters, a root search for the
+//! equilibria, forward dynamics for the tip acceleration). The official closed forms live
+//! in [`closed_form`] and are checked against these answers by the tests.
+
+pub mod closed_form;
+pub mod official;
+
+use super::answers::Answers;
+use super::fixture::{parse_toml, Angle};
+use crate::chain::{Chain, DhLink};
+use crate::dynamics::{self, Gravity, RigidBody, Robot};
+use crate::error::{ensure_finite, ensure_len, OracleError, Result};
+use crate::kinematics::{jacobian, rows};
+use crate::regressor::{base_parameters, BaseParameterOptions};
+use closed_form::{coefficients, Ex2Parameters, Family};
+use faer::{Col, Mat};
+use serde::Deserialize;
+use std::f64::consts::PI;
+
+/// The data of Exercise 2 (see `fixtures/ex2.toml`).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ex2Fixture {
+    pub parameters: Ex2Parameters,
+    pub state: Ex2State,
+    pub trajectory: Ex2Trajectory,
+    pub tip_force: Ex2TipForce,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ex2State {
+    pub q: Vec<Angle>,
+    pub dq: Vec<f64>,
+    pub ddq: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ex2Trajectory {
+    pub times: Vec<Angle>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ex2TipForce {
+    pub q: Vec<Angle>,
+    /// `(F_y, F_z)`.
+    pub force: Vec<f64>,
+}
+
+fn angles(a: &[Angle]) -> Vec<f64> {
+    a.iter().map(|x| x.0).collect()
+}
+
+impl Ex2Fixture {
+    pub fn from_toml(what: &str, text: &str) -> Result<Self> {
+        let f: Ex2Fixture = parse_toml(what, text)?;
+        f.validate()?;
+        Ok(f)
+    }
+
+    pub fn exam() -> Result<Self> {
+        let path = super::fixture::fixtures_dir().join("ex2.toml");
+        let f: Ex2Fixture = super::fixture::read_toml(&path)?;
+        f.validate()?;
+        Ok(f)
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        robot(&self.parameters)?;
+        ensure_len("state.q", 2, self.state.q.len())?;
+        ensure_len("state.dq", 2, self.state.dq.len())?;
+        ensure_len("state.ddq", 2, self.state.ddq.len())?;
+        ensure_finite("state", &[angles(&self.state.q), self.state.dq.clone(), self.state.ddq.clone()].concat())?;
+        ensure_finite("trajectory.times", &angles(&self.trajectory.times))?;
+        ensure_len("tip_force.q", 2, self.tip_force.q.len())?;
+        ensure_len("tip_force.force", 2, self.tip_force.force.len())?;
+        ensure_finite("tip_force", &[angles(&self.tip_force.q), self.tip_force.force.clone()].concat())?;
+        Ok(())
+    }
+}
+
+/// The DH chain of Fig. 2: `(−π/2, 0, l₁, q₁), (0, l₂, 0, q₂)`.
+pub fn chain(p: &Ex2Parameters) -> Result<Chain> {
+    Chain::new(vec![DhLink::revolute(-PI / 2.0, 0.0, p.l1, 0.0), DhLink::revolute(0.0, p.l2, 0.0, 0.0)])
+}
+
+/// The robot of Exercise 2 as a general DH robot (strictly validated inertias).
+pub fn robot(p: &Ex2Parameters) -> Result<Robot> {
+    ensure_finite("parameters", &[p.l1, p.l2, p.g0, p.m1, p.m2, p.rc2x])?;
+    let ic2 = p.ic2;
+    let bodies = vec![
+        RigidBody { mass: p.m1, com: p.rc1, inertia: p.ic1 },
+        RigidBody { mass: p.m2, com: [p.rc2x, 0.0, 0.0], inertia: [[ic2[0], 0.0, 0.0], [0.0, ic2[1], 0.0], [0.0, 0.0, ic2[2]]] },
+    ];
+    Robot::new(chain(p)?, bodies, [-p.g0, 0.0, 0.0])
+}
+
+/// An unforced equilibrium found by the root search, with its family.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Equilibrium {
+    pub q: [f64; 2],
+    pub family: Family,
+    /// `‖g(q_e)‖` from Newton–Euler.
+    pub residual: f64,
+}
+
+/// All solutions of `g(q) = 0` in `(−π, π]²` by Newton's method (exact `∂g/∂q` by AD)
+/// started from a `grid × grid` lattice, deduplicated modulo 2π. Each root is classified
+/// into the exam's families by which factor of `g₂` vanishes.
+pub fn equilibria(robot: &Robot, grid: usize) -> Result<Vec<Equilibrium>> {
+    use closed_form::wrap;
+    let scale = {
+        let mut s: f64 = 0.0;
+        for i in 0..16 {
+            for j in 0..16 {
+                let q = [-PI + i as f64 * PI / 8.0, -PI + j as f64 * PI / 8.0];
+                s = dynamics::gravity_terms(robot, &q)?.iter().fold(s, |s, x| s.max(x.abs()));
+            }
+        }
+        s.max(f64::MIN_POSITIVE)
+    };
+    let mut roots: Vec<[f64; 2]> = Vec::new();
+    for i in 0..grid {
+        for j in 0..grid {
+            let mut q = [-PI + (i as f64 + 0.5) * 2.0 * PI / grid as f64, -PI + (j as f64 + 0.5) * 2.0 * PI / grid as f64];
+            for _ in 0..50 {
+                let (g, dg) = gravity_and_jacobian(robot, q);
+                let det = dg[0][0] * dg[1][1] - dg[0][1] * dg[1][0];
+                if det.abs() < 1e-14 * scale * scale {
+                    break;
+                }
+                let step = [(dg[1][1] * g[0] - dg[0][1] * g[1]) / det, (-dg[1][0] * g[0] + dg[0][0] * g[1]) / det];
+                q = [q[0] - step[0], q[1] - step[1]];
+                if step[0].abs() + step[1].abs() < 1e-14 {
+                    break;
+                }
+            }
+            let q = [wrap(q[0]), wrap(q[1])];
+            let g = dynamics::gravity_terms(robot, &q)?;
+            if g.iter().all(|x| x.abs() <= 1e-10 * scale) && !roots.iter().any(|r| (0..2).all(|k| wrap(r[k] - q[k]).abs() < 1e-7)) {
+                roots.push(q);
+            }
+        }
+    }
+    roots.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    Ok(roots
+        .into_iter()
+        .map(|q| {
+            let g = dynamics::gravity_terms(robot, &q).expect("validated robot");
+            let family = if q[1].sin().abs() < 1e-7 {
+                if q[1].cos() > 0.0 { Family::ForearmStretched } else { Family::ForearmFolded }
+            } else {
+                Family::ElbowBalancesShoulder
+            };
+            Equilibrium { q, family, residual: (g[0] * g[0] + g[1] * g[1]).sqrt() }
+        })
+        .collect())
+}
+
+/// `g(q)` and its exact Jacobian `∂g/∂q` (two dual Newton–Euler passes).
+fn gravity_and_jacobian(robot: &Robot, q: [f64; 2]) -> ([f64; 2], [[f64; 2]; 2]) {
+    let zero = [crate::scalar::dual(0.0, 0.0); 2];
+    let mut dg = [[0.0; 2]; 2];
+    let mut g = [0.0; 2];
+    for k in 0..2 {
+        let dir = if k == 0 { [1.0, 0.0] } else { [0.0, 1.0] };
+        let qd = crate::scalar::seed(&q, &dir);
+        let tau = dynamics::rnea(robot, &qd, &zero, &zero, Gravity::On, None).expect("lengths match");
+        for i in 0..2 {
+            dg[i][k] = tau[i].eps;
+            g[i] = tau[i].re;
+        }
+    }
+    (g, dg)
+}
+
+/// Everything Exercise 2 asks, at the fixture's data.
+#[derive(Clone, Debug)]
+pub struct Ex2Solution {
+    pub coefficients: [f64; 6],
+    pub inertia_matrix: Mat<f64>,
+    pub velocity_terms: Vec<f64>,
+    pub factorization: Mat<f64>,
+    pub inertia_matrix_rate: Mat<f64>,
+    /// `Ṁ − 2S` (skew-symmetric).
+    pub skew: Mat<f64>,
+    pub gravity: Vec<f64>,
+    /// `τ = NE(q, q̇, q̈)` at the state.
+    pub torque: Vec<f64>,
+    /// Number of base parameters found numerically (with `g₀` known).
+    pub base_parameter_count: usize,
+    /// The exam's 2×6 regressor at the state.
+    pub regressor: Mat<f64>,
+    /// `Y a − τ` (zero: the exam's `a` is a valid minimal set).
+    pub regressor_residual: Vec<f64>,
+    /// `(t, τ_d(t))`.
+    pub desired_torques: Vec<(f64, Vec<f64>)>,
+    pub equilibria: Vec<Equilibrium>,
+    /// The balancing parameters of item v).
+    pub balanced: Ex2Parameters,
+    /// `max |g_i(q)|` of the balanced robot over a 32×32 grid (zero).
+    pub balanced_gravity_max: f64,
+    /// Tip acceleration (base frame, 3-D) at rest under the tip force, balanced robot.
+    pub tip_acceleration: Vec<f64>,
+    /// The applied force `(0, F_y, F_z)`.
+    pub tip_force: Vec<f64>,
+    /// Cosine of the angle between `(p̈_y, p̈_z)` and `F`.
+    pub tip_alignment_cos: f64,
+}
+
+fn col(v: &[f64]) -> Col<f64> {
+    Col::from_fn(v.len(), |i| v[i])
+}
+
+/// Solves Exercise 2 with the general machinery.
+pub fn solve(f: &Ex2Fixture) -> Result<Ex2Solution> {
+    f.validate()?;
+    let p = &f.parameters;
+    let robot = robot(p)?;
+    let q = angles(&f.state.q);
+    let (dq, ddq) = (&f.state.dq, &f.state.ddq);
+    let inertia_matrix = dynamics::inertia_matrix(&robot, &q)?;
+    let factorization = dynamics::coriolis_matrix(&robot, &q, dq)?;
+    let inertia_matrix_rate = dynamics::inertia_matrix_rate(&robot, &q, dq)?;
+    let skew = &inertia_matrix_rate - &factorization * faer::Scale(2.0);
+    let torque = dynamics::inverse_dynamics(&robot, &q, dq, ddq, Gravity::On, None)?;
+
+    // Base parameters with g₀ known, over the structurally free parameters of the exercise:
+    // link 1 generic, link 2 with COM on x₂ and diagonal inertia.
+    let mut free = vec![true; 20];
+    for k in [12, 13, 15, 16, 18] {
+        free[k] = false; // m₂c_y, m₂c_z, I_xy, I_xz, I_yz of link 2
+    }
+    let base = base_parameters(robot.chain(), robot.gravity(), &BaseParameterOptions { free: Some(free), ..Default::default() })?;
+
+    let a = coefficients(p);
+    let qa = [q[0], q[1]];
+    let y = closed_form::regressor(p.g0, qa, [dq[0], dq[1]], [ddq[0], ddq[1]]);
+    let regressor = Mat::from_fn(2, 6, |i, j| y[i][j]);
+    let ya = &regressor * col(&a);
+    let regressor_residual = (0..2).map(|i| ya[i] - torque[i]).collect();
+
+    let mut desired_torques = Vec::new();
+    for t in angles(&f.trajectory.times) {
+        let tau = dynamics::inverse_dynamics(&robot, &[2.0 * t, PI / 4.0], &[2.0, 0.0], &[0.0, 0.0], Gravity::On, None)?;
+        desired_torques.push((t, tau));
+    }
+
+    let equilibria = equilibria(&robot, 24)?;
+
+    let balanced = closed_form::balanced(p);
+    let balanced_robot = self::robot(&balanced)?;
+    let mut balanced_gravity_max: f64 = 0.0;
+    for i in 0..32 {
+        for j in 0..32 {
+            let qq = [-PI + i as f64 * PI / 16.0, -PI + j as f64 * PI / 16.0];
+            balanced_gravity_max = dynamics::gravity_terms(&balanced_robot, &qq)?.iter().fold(balanced_gravity_max, |m, x| m.max(x.abs()));
+        }
+    }
+
+    // Item vi): M q̈ = Jᵀ F with the balanced robot at rest, τ = 0.
+    let qt = angles(&f.tip_force.q);
+    let force = [0.0, f.tip_force.force[0], f.tip_force.force[1]];
+    let j = rows(&jacobian(balanced_robot.chain(), &qt)?, 0..3);
+    let jt_f: Vec<f64> = (0..2).map(|k| (0..3).map(|r| j[(r, k)] * force[r]).sum()).collect();
+    let ddq_tip = dynamics::forward_dynamics(&balanced_robot, &qt, &[0.0, 0.0], &jt_f)?;
+    let tip_acceleration: Vec<f64> = (0..3).map(|r| (0..2).map(|k| j[(r, k)] * ddq_tip[k]).sum()).collect();
+    let (py, pz) = (tip_acceleration[1], tip_acceleration[2]);
+    let tip_alignment_cos = (py * force[1] + pz * force[2]) / ((py * py + pz * pz).sqrt() * (force[1].hypot(force[2])));
+    if !tip_alignment_cos.is_finite() {
+        return Err(OracleError::Singular { what: "tip acceleration direction (zero force or singular J_yz)".into(), sigma_min: 0.0, sigma_max: 0.0, max_condition: 0.0 });
+    }
+
+    Ok(Ex2Solution {
+        coefficients: a,
+        inertia_matrix,
+        velocity_terms: dynamics::velocity_terms(&robot, &q, dq)?,
+        factorization,
+        inertia_matrix_rate,
+        skew,
+        gravity: dynamics::gravity_terms(&robot, &q)?,
+        torque,
+        base_parameter_count: base.count(),
+        regressor,
+        regressor_residual,
+        desired_torques,
+        equilibria,
+        balanced,
+        balanced_gravity_max,
+        tip_acceleration,
+        tip_force: force.to_vec(),
+        tip_alignment_cos,
+    })
+}
+
+impl Ex2Solution {
+    pub fn answers(&self) -> Answers {
+        let mut out = Answers::default();
+        out.push("a", "dynamic coefficients a1..a6", &col(&self.coefficients));
+        out.push("M", "inertia matrix M(q)", &self.inertia_matrix);
+        out.push("c", "velocity terms c(q, q̇)", &col(&self.velocity_terms));
+        out.push("S", "Christoffel factorization S(q, q̇)", &self.factorization);
+        out.push("dM", "Ṁ(q, q̇)", &self.inertia_matrix_rate);
+        out.push("N", "Ṁ − 2S (skew-symmetric)", &self.skew);
+        out.push("g", "gravity terms g(q)", &col(&self.gravity));
+        out.push("tau", "NE(q, q̇, q̈)", &col(&self.torque));
+        out.push("p", "number of base parameters (numerical, g0 known)", self.base_parameter_count);
+        out.push("Y", "regressor Y(q, q̇, q̈) of the exam's a", &self.regressor);
+        out.push("Ya_minus_tau", "Y a − τ", &col(&self.regressor_residual));
+        let taud = Mat::from_fn(self.desired_torques.len(), 3, |i, j| if j == 0 { self.desired_torques[i].0 } else { self.desired_torques[i].1[j - 1] });
+        out.push("tau_d", "rows (t, τ_d1, τ_d2) for q_d = (2t, π/4)", &taud);
+        let eq = Mat::from_fn(self.equilibria.len(), 2, |i, j| self.equilibria[i].q[j]);
+        out.push("equilibria", "unforced equilibria q_e in (−π, π]²", &eq);
+        out.push("equilibrium_families", "family of each equilibrium", self.equilibria.iter().map(|e| format!("{:?}", e.family)).collect::<Vec<_>>().join(", "));
+        out.push("equilibrium_residual_max", "max ‖g(q_e)‖", self.equilibria.iter().map(|e| e.residual).fold(0.0, f64::max));
+        out.push("balanced_rc2x", "balancing: r_c2x = −l2", self.balanced.rc2x);
+        out.push("balanced_rc1", "balancing: r_c1 (x and z zero)", &col(&self.balanced.rc1));
+        out.push("balanced_g_max", "max |g(q)| of the balanced robot", self.balanced_gravity_max);
+        out.push("tip_force", "applied force (0, F_y, F_z)", &col(&self.tip_force));
+        out.push("ddp", "tip acceleration p̈ (base frame)", &col(&self.tip_acceleration));
+        out.push("cos_ddp_F", "cosine between (p̈_y, p̈_z) and F", self.tip_alignment_cos);
+        out.push("F_dot_ddp", "Fᵀ p̈ (positive)", (0..3).map(|k| self.tip_force[k] * self.tip_acceleration[k]).sum::<f64>());
+        out
+    }
+}
