@@ -7,10 +7,12 @@
 
 pub mod chain;
 pub mod clearance;
+pub mod dynamics;
 pub mod error;
 pub mod exam;
 pub mod kinematics;
 pub mod redundancy;
+pub mod regressor;
 pub mod scalar;
 pub mod vec3;
 
