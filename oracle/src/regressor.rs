@@ -17,7 +17,9 @@
 //! the number of `|R_kk| > zero_rtol · |R_00|`. The first `p` pivoted columns are
 //! independent, the others satisfy `W_dep = W_ind K` with `K = R₁₁⁻¹ R₁₂` (unscaled), so
 //! `Y π = Y_ind (π_ind + K π_dep) = Y_base β` with `β = π_ind + K π_dep`
-//! ([`BaseParameters::combination`]).
+//! ([`BaseParameters::combination`]). Parameters known to be zero by construction can be
+//! left out ([`BaseParameterOptions::free`]); the count `p` depends on them (Exercise 2 of
+//! the exam: `p = 6` with link 2's centre of mass on `x₂` and diagonal inertia).
 
 use crate::chain::Chain;
 use crate::dynamics::newton_euler::{forward_recursion, joint_effort, link_wrench};
@@ -68,7 +70,7 @@ fn regressor_into(chain: &Chain, gravity: [f64; 3], q: &[f64], dq: &[f64], ddq: 
 }
 
 /// How [`base_parameters`] samples states and decides the rank.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct BaseParameterOptions {
     /// Number of random states `N` (rows of `W`: `N n`); `0` means `max(40, 10 n)`.
     pub samples: usize,
@@ -79,11 +81,15 @@ pub struct BaseParameterOptions {
     /// Retained `|R_kk|` must be at least `trusted_rtol · |R_00|`; values between the two
     /// thresholds make the rank ambiguous ([`OracleError::AmbiguousRank`]).
     pub trusted_rtol: f64,
+    /// Which of the `10 n` standard parameters may be non-zero (`None`: all). Parameters
+    /// marked `false` are structurally zero (e.g. a centre of mass known to lie on an
+    /// axis, a diagonal inertia): their columns are left out.
+    pub free: Option<Vec<bool>>,
 }
 
 impl Default for BaseParameterOptions {
     fn default() -> Self {
-        BaseParameterOptions { samples: 0, seed: 0x5eed_2024_0424, zero_rtol: 1e-9, trusted_rtol: 1e-6 }
+        BaseParameterOptions { samples: 0, seed: 0x5eed_2024_0424, zero_rtol: 1e-9, trusted_rtol: 1e-6, free: None }
     }
 }
 
@@ -93,9 +99,12 @@ impl Default for BaseParameterOptions {
 pub struct BaseParameters {
     /// Indices (into `π`) of the independent standard columns, ascending; `p` of them.
     pub independent: Vec<usize>,
-    /// The other indices, ascending.
+    /// The other free indices, ascending: their effect is carried by `independent` ones.
     pub dependent: Vec<usize>,
-    /// `p × 10n`: `β = combination π` (identity on `independent`, `K` on `dependent`).
+    /// The structurally zero parameters (`free[k] = false`), ascending.
+    pub fixed_zero: Vec<usize>,
+    /// `p × 10n`: `β = combination π` (identity on `independent`, `K` on `dependent`,
+    /// zero on `fixed_zero`, so `π` must have zeros there for `Y π = Y_base β`).
     pub combination: Mat<f64>,
     /// `|R_kk| / |R_00|` of the scaled pivoted QR, non-increasing.
     pub diagonal_ratios: Vec<f64>,
@@ -143,20 +152,33 @@ impl SplitMix64 {
 
 /// The base parameters of `chain` under `gravity`, by rank-revealing QR of the regressor
 /// stacked over random states `q ∈ [−π, π]ⁿ`, `q̇, q̈ ∈ [−2, 2]ⁿ` (module documentation).
-pub fn base_parameters(chain: &Chain, gravity: [f64; 3], options: BaseParameterOptions) -> Result<BaseParameters> {
+pub fn base_parameters(chain: &Chain, gravity: [f64; 3], options: &BaseParameterOptions) -> Result<BaseParameters> {
     ensure_finite("gravity", &gravity)?;
     let n = chain.dof();
-    let cols = PARAMETERS_PER_LINK * n;
+    let all = PARAMETERS_PER_LINK * n;
+    let free: Vec<usize> = match &options.free {
+        None => (0..all).collect(),
+        Some(mask) => {
+            ensure_len("mask of free parameters", all, mask.len())?;
+            (0..all).filter(|&k| mask[k]).collect()
+        }
+    };
+    let fixed_zero: Vec<usize> = (0..all).filter(|k| !free.contains(k)).collect();
+    let cols = free.len();
+    if cols == 0 {
+        return Err(OracleError::Shape { what: "free parameters".into(), expected: "at least one".into(), got: "0".into() });
+    }
     let samples = if options.samples == 0 { (10 * n).max(40) } else { options.samples };
     let mut rng = SplitMix64(options.seed);
-    let mut w = Mat::zeros(samples * n, cols);
+    let mut w_all = Mat::zeros(samples * n, all);
     let pi = std::f64::consts::PI;
     for s in 0..samples {
         let q: Vec<f64> = (0..n).map(|_| rng.uniform(-pi, pi)).collect();
         let dq: Vec<f64> = (0..n).map(|_| rng.uniform(-2.0, 2.0)).collect();
         let ddq: Vec<f64> = (0..n).map(|_| rng.uniform(-2.0, 2.0)).collect();
-        regressor_into(chain, gravity, &q, &dq, &ddq, &mut w, s * n);
+        regressor_into(chain, gravity, &q, &dq, &ddq, &mut w_all, s * n);
     }
+    let w = Mat::from_fn(w_all.nrows(), cols, |r, c| w_all[(r, free[c])]);
     let norms: Vec<f64> = (0..cols).map(|c| w.col(c).norm_l2()).collect();
     let largest = norms.iter().fold(0.0f64, |a, &b| a.max(b));
     // Column scale: exactly-zero columns (parameters that never act) keep scale 1.
@@ -164,9 +186,15 @@ pub fn base_parameters(chain: &Chain, gravity: [f64; 3], options: BaseParameterO
     let scaled = Mat::from_fn(w.nrows(), cols, |r, c| w[(r, c)] / scale[c]);
     let qr = scaled.col_piv_qr();
     let r = qr.thin_R();
-    let perm: Vec<usize> = qr.P().arrays().0.to_vec();
+    let perm: Vec<usize> = qr.P().arrays().0.to_vec(); // pivoted column j is column perm[j]
     let k_max = r.nrows().min(cols);
     let r00 = r[(0, 0)].abs();
+    if r00 == 0.0 {
+        return Err(OracleError::Numerical {
+            what: "base parameters".into(),
+            why: "the regressor of the free parameters is identically zero".into(),
+        });
+    }
     let diagonal_ratios: Vec<f64> = (0..k_max).map(|k| r[(k, k)].abs() / r00).collect();
     let p = diagonal_ratios.iter().take_while(|&&x| x > options.zero_rtol).count();
     if let Some(&ambiguous) =
@@ -208,20 +236,20 @@ pub fn base_parameters(chain: &Chain, gravity: [f64; 3], options: BaseParameterO
             why: format!("dependent columns are not reproduced: relative residual {residual:.3e}"),
         });
     }
-    // Sort independent columns ascending, keeping rows of K aligned.
+    // Back to indices into π; independent columns ascending, rows of K kept aligned.
     let mut order: Vec<usize> = (0..p).collect();
     order.sort_by_key(|&a| ind_cols[a]);
-    let independent: Vec<usize> = order.iter().map(|&a| ind_cols[a]).collect();
-    let mut dependent: Vec<usize> = dep_cols.to_vec();
+    let independent: Vec<usize> = order.iter().map(|&a| free[ind_cols[a]]).collect();
+    let mut dependent: Vec<usize> = dep_cols.iter().map(|&c| free[c]).collect();
     dependent.sort_unstable();
-    let mut combination = Mat::zeros(p, cols);
+    let mut combination = Mat::zeros(p, all);
     for (row, &a) in order.iter().enumerate() {
-        combination[(row, ind_cols[a])] = 1.0;
+        combination[(row, free[ind_cols[a]])] = 1.0;
         for b in 0..dep {
-            combination[(row, dep_cols[b])] = k[(a, b)];
+            combination[(row, free[dep_cols[b]])] = k[(a, b)];
         }
     }
-    Ok(BaseParameters { independent, dependent, combination, diagonal_ratios, residual })
+    Ok(BaseParameters { independent, dependent, fixed_zero, combination, diagonal_ratios, residual })
 }
 
 /// `Y_base(q, q̇, q̈)` (`n × p`) with `Y_base β = τ`.
