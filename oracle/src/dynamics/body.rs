@@ -142,6 +142,32 @@ impl RigidBody {
         InertialParameters { mass: m, first_moment: c.map(|x| m * x), inertia_origin: io }
     }
 
+    /// The body with the given standard parameters: `c = h / m`,
+    /// `I_c = I_O − m (cᵀc 𝟙 − c cᵀ)`. A zero mass needs `h = 0` (then `c = 0`, `I_c = I_O`).
+    /// The result is not validated.
+    pub fn from_inertial_parameters(p: &InertialParameters) -> Result<RigidBody> {
+        ensure_finite("inertial parameters", &p.to_vector())?;
+        let (m, h) = (p.mass, p.first_moment);
+        if m == 0.0 {
+            if h != [0.0; 3] {
+                return Err(OracleError::Physical {
+                    what: "inertial parameters".into(),
+                    why: format!("zero mass with non-zero first moment {h:?} kg·m"),
+                });
+            }
+            return Ok(RigidBody { mass: 0.0, com: [0.0; 3], inertia: p.inertia_origin });
+        }
+        let c = h.map(|x| x / m);
+        let cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+        let mut inertia = p.inertia_origin;
+        for (j, row) in inertia.iter_mut().enumerate() {
+            for (k, x) in row.iter_mut().enumerate() {
+                *x -= m * (if j == k { cc } else { 0.0 } - c[j] * c[k]);
+            }
+        }
+        Ok(RigidBody { mass: m, com: c, inertia })
+    }
+
     /// Principal moments of the (symmetrised) barycentric inertia, non-decreasing.
     pub fn principal_moments(&self) -> [f64; 3] {
         symmetric_eigenvalues(&self.inertia)
@@ -192,7 +218,7 @@ impl RigidBody {
                 Issue::NegativePrincipalMoment,
                 format!(
                     "inertia tensor is not positive semidefinite: principal moments \
-                     ({:e}, {:e}, {:e}) kg·m²",
+                     ({:.6e}, {:.6e}, {:.6e}) kg·m²",
                     p[0], p[1], p[2]
                 ),
             ));
@@ -202,8 +228,8 @@ impl RigidBody {
             warnings.push(warn(
                 Issue::TriangleInequality,
                 format!(
-                    "principal moments violate the triangle inequality: I1 + I2 = {:e} < I3 = {:e} \
-                     (principal moments ({:e}, {:e}, {:e}) kg·m²)",
+                    "principal moments violate the triangle inequality: I1 + I2 = {:.6e} < I3 = {:.6e} \
+                     (principal moments ({:.6e}, {:.6e}, {:.6e}) kg·m²)",
                     p[0] + p[1],
                     p[2],
                     p[0],
