@@ -1,4 +1,5 @@
 //! Theorems of rigid-body dynamics checked on random chains (mixed R/P, n ≤ 7).
+#![allow(clippy::needless_range_loop)]
 
 mod common;
 

@@ -195,3 +195,20 @@ fn puma560_of_corke_is_evaluated_leniently_with_warnings() {
     assert!(g.iter().all(|x| x.is_finite()));
     eprintln!("PUMA 560 g(q) at q = (0, π/4, −π, 0, π/4, 0): {g:?}");
 }
+
+/// Forward dynamics refuses an inertia matrix that is not positive definite (possible only
+/// with a physically inconsistent body, accepted by the lenient constructor).
+#[test]
+fn forward_dynamics_rejects_an_indefinite_inertia_matrix() {
+    let chain = Chain::new(vec![DhLink::revolute(0.0, 0.5, 0.0, 0.0)]).unwrap();
+    let body = RigidBody::with_diagonal_inertia(0.0, [0.0; 3], 0.0, 0.0, -1.0);
+    let (robot, warnings) = Robot::new_lenient(chain, vec![body], [0.0, 0.0, -9.81]).unwrap();
+    assert!(warnings.iter().any(|w| w.issue == Issue::NegativePrincipalMoment));
+    match forward_dynamics(&robot, &[0.0], &[0.0], &[1.0]) {
+        Err(OracleError::Physical { what, why }) => {
+            assert_eq!(what, "inertia matrix M(q)");
+            assert!(why.starts_with("not positive definite"), "{why}");
+        }
+        other => panic!("{other:?}"),
+    }
+}

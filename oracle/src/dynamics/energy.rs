@@ -40,10 +40,10 @@ pub fn kinetic_energy(robot: &Robot, q: &[f64], dq: &[f64]) -> Result<f64> {
         omega = frame.rot.tr_mul(omega);
         v = frame.rot.tr_mul(v);
         match link.joint {
-            Joint::Revolute => omega = omega + frame.axis.scale(dq[i]),
-            Joint::Prismatic => v = v + frame.axis.scale(dq[i]),
+            Joint::Revolute => omega += frame.axis.scale(dq[i]),
+            Joint::Prismatic => v += frame.axis.scale(dq[i]),
         }
-        v = v + omega.cross(frame.r);
+        v += omega.cross(frame.r);
         let p = &robot.inertial_parameters()[i];
         let h = Vec3(p.first_moment);
         let i_omega = crate::vec3::Mat3(p.inertia_origin) * omega;

@@ -1,6 +1,7 @@
 //! Shared fixtures of the dynamics tests: a deterministic generator, random physical
 //! robots, the robot of Exercise 2 of the exam, and comparison helpers.
 #![allow(dead_code)]
+#![allow(clippy::needless_range_loop)]
 
 use oracle::chain::{Chain, DhLink};
 use oracle::dynamics::{RigidBody, Robot};
