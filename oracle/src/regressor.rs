@@ -22,6 +22,7 @@
 //! the exam: `p = 6` with link 2's centre of mass on `x₂` and diagonal inertia).
 
 use crate::chain::Chain;
+use crate::dynamics::link_frame::dh_constants;
 use crate::dynamics::newton_euler::{forward_recursion, joint_effort, link_wrench};
 use crate::dynamics::InertialParameters;
 use crate::error::{ensure_finite, ensure_len, OracleError, Result};
@@ -50,8 +51,8 @@ pub fn regressor(chain: &Chain, gravity: [f64; 3], q: &[f64], dq: &[f64], ddq: &
 /// Writes `Y(q, q̇, q̈)` into rows `row0..row0 + n` of `out`.
 fn regressor_into(chain: &Chain, gravity: [f64; 3], q: &[f64], dq: &[f64], ddq: &[f64], out: &mut Mat<f64>, row0: usize) {
     let mut motion = Vec::with_capacity(chain.dof());
-    forward_recursion(chain, q, Some(dq), Some(ddq), gravity, &mut motion);
-    let links = chain.links();
+    let links = dh_constants(chain);
+    forward_recursion(&links, q, Some(dq), Some(ddq), gravity, false, &mut motion);
     for (i, state) in motion.iter().enumerate() {
         for k in 0..PARAMETERS_PER_LINK {
             let mut unit = [0.0; PARAMETERS_PER_LINK];

@@ -8,17 +8,15 @@
 //! Ṁ      = Σ_k ∂M/∂q_k q̇_k     (one dual CRBA with seed q̇)
 //! ```
 //!
-//! `S` is evaluated without forming all `∂M/∂q_k`: with `D = ∂(M(q) v)/∂q |_{v = q̇}`,
-//! `S = ½ (Ṁ + D − Dᵀ)`, and column `j` of `D` is one dual pass of
-//! `NE_0(q + ε e_j, 0, q̇) = M(q + ε e_j) q̇`.
+//! [`coriolis_matrix`] evaluates the same `S` in `O(n²)` without derivatives
+//! ([`super::coriolis`]); the tests check it against the contraction of the exact `Γ_ijk`.
 
 use super::inertia_matrix::crba_unchecked;
-use super::newton_euler::rnea_unchecked;
+use super::coriolis::coriolis_unchecked;
 use super::robot::Robot;
 use crate::error::{OracleError, Result};
 use crate::scalar::seed;
 use faer::Mat;
-use num_dual::Dual64;
 
 fn unit(n: usize, k: usize) -> Vec<f64> {
     (0..n).map(|i| if i == k { 1.0 } else { 0.0 }).collect()
@@ -109,18 +107,12 @@ pub fn christoffel_symbols(robot: &Robot, q: &[f64]) -> Result<ChristoffelSymbol
 }
 
 /// The factorization matrix `S(q, q̇)` with `S_ij = Σ_k Γ_ijk q̇_k`: `S q̇ = c(q, q̇)` and
-/// `Ṁ − 2S` is skew-symmetric. Computed as `½ (Ṁ + D − Dᵀ)` (module documentation).
+/// `Ṁ − 2S` is skew-symmetric. Evaluated in `O(n²)` without derivatives by
+/// [`super::coriolis`]; it equals [`ChristoffelSymbols::contract`] of the exact symbols.
 pub fn coriolis_matrix(robot: &Robot, q: &[f64], dq: &[f64]) -> Result<Mat<f64>> {
+    robot.chain().check_joints("q", q)?;
+    robot.chain().check_joints("q̇", dq)?;
     let n = robot.dof();
-    let mdot = inertia_matrix_rate(robot, q, dq)?;
-    let dq_dual: Vec<Dual64> = dq.iter().map(|&v| Dual64::from(v)).collect();
-    // d[j][i] = ∂(M q̇)_i / ∂q_j
-    let d: Vec<Vec<f64>> = (0..n)
-        .map(|j| {
-            let qj = seed(q, &unit(n, j));
-            let m_dq = rnea_unchecked(robot, &qj, None, Some(&dq_dual), [0.0; 3], None);
-            m_dq.iter().map(|x| x.eps).collect()
-        })
-        .collect();
-    Ok(Mat::from_fn(n, n, |i, j| 0.5 * (mdot[(i, j)] + d[j][i] - d[i][j])))
+    let s = coriolis_unchecked(robot, q, dq);
+    Ok(Mat::from_fn(n, n, |i, j| s[i * n + j]))
 }

@@ -35,7 +35,7 @@ pub fn kinetic_energy(robot: &Robot, q: &[f64], dq: &[f64]) -> Result<f64> {
     robot.chain().check_joints("q̇", dq)?;
     let (mut omega, mut v) = (Vec3::<f64>::zero(), Vec3::<f64>::zero());
     let mut kinetic = 0.0;
-    for (i, link) in robot.chain().links().iter().enumerate() {
+    for (i, link) in robot.dh().iter().enumerate() {
         let frame = LinkFrame::new(link, q[i]);
         omega = frame.rot.tr_mul(omega);
         v = frame.rot.tr_mul(v);

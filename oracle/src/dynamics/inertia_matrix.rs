@@ -31,7 +31,7 @@ use crate::scalar::Real;
 use crate::vec3::{Mat3, Vec3};
 use faer::Mat;
 
-fn rotate<T: Real>(rot: &Mat3<T>, c: &LinkInertia<T>) -> LinkInertia<T> {
+pub(crate) fn rotate<T: Real>(rot: &Mat3<T>, c: &LinkInertia<T>) -> LinkInertia<T> {
     LinkInertia {
         mass: c.mass,
         first_moment: *rot * c.first_moment,
@@ -39,7 +39,7 @@ fn rotate<T: Real>(rot: &Mat3<T>, c: &LinkInertia<T>) -> LinkInertia<T> {
     }
 }
 
-fn shift<T: Real>(p: Vec3<T>, c: &LinkInertia<T>) -> LinkInertia<T> {
+pub(crate) fn shift<T: Real>(p: Vec3<T>, c: &LinkInertia<T>) -> LinkInertia<T> {
     let (m, h) = (c.mass, c.first_moment);
     let diag = p.dot(h) * T::from(2.0) + p.norm_squared() * m;
     let mut inertia = c.inertia_origin.0;
@@ -66,10 +66,9 @@ fn add<T: Real>(a: &LinkInertia<T>, b: &LinkInertia<T>) -> LinkInertia<T> {
 /// `M(q)` by the CRBA on any [`Real`] scalar, row-major `n×n`, exactly symmetric (each
 /// entry is computed once and mirrored). `q` must have length `n`.
 pub(crate) fn crba_unchecked<T: Real>(robot: &Robot, q: &[T]) -> Vec<T> {
-    let chain = robot.chain();
-    let n = chain.dof();
-    let frames: Vec<LinkFrame<T>> =
-        chain.links().iter().zip(q).map(|(l, &qi)| LinkFrame::new(l, qi)).collect();
+    let dh = robot.dh();
+    let n = dh.len();
+    let frames: Vec<LinkFrame<T>> = dh.iter().zip(q).map(|(l, &qi)| LinkFrame::new(l, qi)).collect();
     let mut m = vec![T::from(0.0); n * n];
     let mut composite: Option<LinkInertia<T>> = None;
     for i in (0..n).rev() {
@@ -80,15 +79,15 @@ pub(crate) fn crba_unchecked<T: Real>(robot: &Robot, q: &[T]) -> Vec<T> {
         };
         let c = shift(frames[i].r, &about_origin);
         let z = frames[i].axis;
-        let (mut f, mut nm) = match chain.links()[i].joint {
+        let (mut f, mut nm) = match dh[i].joint {
             Joint::Revolute => (z.cross(c.first_moment), c.inertia_origin * z),
             Joint::Prismatic => (z.scale(c.mass), c.first_moment.cross(z)),
         };
-        m[i * n + i] = joint_effort(chain.links()[i].joint, z, f, nm);
+        m[i * n + i] = joint_effort(dh[i].joint, z, f, nm);
         for j in (0..i).rev() {
             f = frames[j + 1].rot * f;
             nm = frames[j + 1].rot * nm + frames[j].r.cross(f);
-            let value = joint_effort(chain.links()[j].joint, frames[j].axis, f, nm);
+            let value = joint_effort(dh[j].joint, frames[j].axis, f, nm);
             m[j * n + i] = value;
             m[i * n + j] = value;
         }

@@ -20,12 +20,14 @@
 //! | [`robot`] | [`Robot`] = chain + bodies + gravity |
 //! | [`newton_euler`] | `NE_α(q, q̇, q̈; F_e)` |
 //! | [`inertia_matrix`] | `M(q)` by CRBA, `g(q)`, `c(q, q̇)` |
-//! | [`christoffel`] | `∂M/∂q_k`, `Ṁ`, `Γ_ijk`, `S(q, q̇)` |
+//! | [`christoffel`] | `∂M/∂q_k`, `Ṁ`, `Γ_ijk` (exact, AD), `S(q, q̇)` |
+//! | [`coriolis`] | `S(q, q̇)` in `O(n²)` (Echeandia–Wensing) |
 //! | [`energy`] | `T`, `U`, `E`, `∂U/∂q` |
 //! | [`simulate`] | forward dynamics, RK4 |
 
 pub mod body;
 pub mod christoffel;
+pub mod coriolis;
 pub mod energy;
 pub mod inertia_matrix;
 pub(crate) mod link_frame;

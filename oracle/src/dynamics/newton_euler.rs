@@ -40,9 +40,9 @@
 //! with `F_e` while at rest.
 
 use super::body::{InertialParameters, LinkInertia};
-use super::link_frame::LinkFrame;
+use super::link_frame::{DhConstants, LinkFrame};
 use super::robot::Robot;
-use crate::chain::{Chain, Joint};
+use crate::chain::Joint;
 use crate::error::{ensure_finite, ensure_len, Result};
 use crate::scalar::Real;
 use crate::vec3::{Mat3, Vec3};
@@ -101,13 +101,15 @@ pub(crate) struct LinkMotion<T> {
 }
 
 /// The forward recursion of the module documentation; `dq`/`ddq` = `None` means zero.
-/// Returns `⁰R_n` (needed to express an end-effector wrench in frame `n`).
+/// Returns `⁰R_n` (needed to express an end-effector wrench in frame `n`) when
+/// `track_base_rot`, the identity otherwise.
 pub(crate) fn forward_recursion<T: Real>(
-    chain: &Chain,
+    dh: &[DhConstants],
     q: &[T],
     dq: Option<&[T]>,
     ddq: Option<&[T]>,
     gravity: [f64; 3],
+    track_base_rot: bool,
     out: &mut Vec<LinkMotion<T>>,
 ) -> Mat3<T> {
     out.clear();
@@ -115,7 +117,7 @@ pub(crate) fn forward_recursion<T: Real>(
     let (mut omega, mut domega) = (Vec3::zero(), Vec3::zero());
     let mut acc = Vec3::lift(Vec3(gravity.map(|g| -g)));
     let mut base_rot = Mat3::identity();
-    for (i, link) in chain.links().iter().enumerate() {
+    for (i, link) in dh.iter().enumerate() {
         let frame = LinkFrame::new(link, q[i]);
         let (rot, r, z) = (frame.rot, frame.r, frame.axis);
         let qd = dq.map_or(zero, |v| v[i]);
@@ -139,7 +141,9 @@ pub(crate) fn forward_recursion<T: Real>(
                     + z.scale(qdd);
             }
         }
-        base_rot = base_rot * rot;
+        if track_base_rot {
+            base_rot = base_rot * rot;
+        }
         out.push(LinkMotion { frame, omega, domega, acc });
     }
     base_rot
@@ -166,7 +170,7 @@ pub(crate) fn joint_effort<T: Real>(joint: Joint, axis: Vec3<T>, f: Vec3<T>, n: 
 
 /// The backward recursion over motions already computed; writes `τ` into `tau`.
 pub(crate) fn backward_recursion<T: Real>(
-    chain: &Chain,
+    dh: &[DhConstants],
     parameters: &[InertialParameters],
     motion: &[LinkMotion<T>],
     tip: (Vec3<T>, Vec3<T>),
@@ -180,7 +184,7 @@ pub(crate) fn backward_recursion<T: Real>(
         let (force, moment) = link_wrench(&parameters[i].lift(), s);
         f = force + child_rot * f;
         n = moment + child_rot * n + s.frame.r.cross(f);
-        tau[i] = joint_effort(chain.links()[i].joint, s.frame.axis, f, n);
+        tau[i] = joint_effort(dh[i].joint, s.frame.axis, f, n);
         child_rot = s.frame.rot;
     }
 }
@@ -196,7 +200,7 @@ pub(crate) fn rnea_unchecked<T: Real>(
 ) -> Vec<T> {
     let n = robot.dof();
     let mut motion = Vec::with_capacity(n);
-    let base_rot = forward_recursion(robot.chain(), q, dq, ddq, gravity, &mut motion);
+    let base_rot = forward_recursion(robot.dh(), q, dq, ddq, gravity, wrench.is_some(), &mut motion);
     let tip = match wrench {
         None => (Vec3::zero(), Vec3::zero()),
         Some(w) => (
@@ -205,7 +209,7 @@ pub(crate) fn rnea_unchecked<T: Real>(
         ),
     };
     let mut tau = vec![T::from(0.0); n];
-    backward_recursion(robot.chain(), robot.inertial_parameters(), &motion, tip, &mut tau);
+    backward_recursion(robot.dh(), robot.inertial_parameters(), &motion, tip, &mut tau);
     tau
 }
 

@@ -1,6 +1,7 @@
 //! A serial robot: DH chain, one rigid body per link, gravity.
 
 use super::body::{InertialParameters, RigidBody, Warning};
+use super::link_frame::{dh_constants, DhConstants};
 use crate::chain::Chain;
 use crate::error::{ensure_finite, ensure_len, OracleError, Result};
 use serde::{Deserialize, Serialize};
@@ -17,6 +18,7 @@ pub struct Robot {
     bodies: Vec<RigidBody>,
     gravity: [f64; 3],
     parameters: Vec<InertialParameters>,
+    dh: Vec<DhConstants>,
 }
 
 /// The serialised form of a [`Robot`].
@@ -64,7 +66,8 @@ impl Robot {
             warnings.extend(link_warnings.into_iter().map(|w| Warning { link: Some(i + 1), ..w }));
         }
         let parameters = bodies.iter().map(RigidBody::inertial_parameters).collect();
-        Ok((Robot { chain, bodies, gravity, parameters }, warnings))
+        let dh = dh_constants(&chain);
+        Ok((Robot { chain, bodies, gravity, parameters, dh }, warnings))
     }
 
     pub fn chain(&self) -> &Chain {
@@ -84,6 +87,10 @@ impl Robot {
     /// The standard parameters of each link, about its frame origin.
     pub fn inertial_parameters(&self) -> &[InertialParameters] {
         &self.parameters
+    }
+    /// The DH rows with `sin α`, `cos α` precomputed.
+    pub(crate) fn dh(&self) -> &[DhConstants] {
+        &self.dh
     }
     /// The stacked standard parameter vector `π = (π_1, …, π_n)` (length `10 n`).
     pub fn parameter_vector(&self) -> Vec<f64> {
