@@ -100,7 +100,8 @@ pub(crate) struct LinkMotion<T> {
     pub acc: Vec3<T>,
 }
 
-/// The forward recursion of the module documentation; `dq`/`ddq` = `None` means zero.
+/// The forward recursion of the module documentation; `dq`/`ddq` = `None` means zero
+/// (both `None`: the robot is at rest and only `−g` is propagated).
 /// Returns `⁰R_n` (needed to express an end-effector wrench in frame `n`) when
 /// `track_base_rot`, the identity otherwise.
 pub(crate) fn forward_recursion<T: Real>(
@@ -122,9 +123,18 @@ pub(crate) fn forward_recursion<T: Real>(
         let (rot, r, z) = (frame.rot, frame.r, frame.axis);
         let qd = dq.map_or(zero, |v| v[i]);
         let qdd = ddq.map_or(zero, |v| v[i]);
+        let acc_prev = rot.tr_mul(acc);
+        if dq.is_none() && ddq.is_none() {
+            // at rest: ω = ω̇ = 0 throughout, only the base acceleration −g propagates
+            acc = acc_prev;
+            if track_base_rot {
+                base_rot = base_rot * rot;
+            }
+            out.push(LinkMotion { frame, omega, domega, acc });
+            continue;
+        }
         let omega_prev = rot.tr_mul(omega);
         let domega_prev = rot.tr_mul(domega);
-        let acc_prev = rot.tr_mul(acc);
         match link.joint {
             Joint::Revolute => {
                 omega = omega_prev + z.scale(qd);
@@ -169,11 +179,13 @@ pub(crate) fn joint_effort<T: Real>(joint: Joint, axis: Vec3<T>, f: Vec3<T>, n: 
 }
 
 /// The backward recursion over motions already computed; writes `τ` into `tau`.
+/// `at_rest` (all `ω`, `ω̇` zero) skips the velocity terms of the link wrenches.
 pub(crate) fn backward_recursion<T: Real>(
     dh: &[DhConstants],
     parameters: &[InertialParameters],
     motion: &[LinkMotion<T>],
     tip: (Vec3<T>, Vec3<T>),
+    at_rest: bool,
     tau: &mut [T],
 ) {
     // (f, n): wrench on the next link in the current frame; n about the current origin.
@@ -181,7 +193,13 @@ pub(crate) fn backward_recursion<T: Real>(
     let mut child_rot = Mat3::identity();
     for i in (0..motion.len()).rev() {
         let s = &motion[i];
-        let (force, moment) = link_wrench(&parameters[i].lift(), s);
+        let p = parameters[i].lift();
+        let (force, moment) = if at_rest {
+            // ω = ω̇ = 0: F = m a, N = h × a
+            (s.acc.scale(p.mass), p.first_moment.cross(s.acc))
+        } else {
+            link_wrench(&p, s)
+        };
         f = force + child_rot * f;
         n = moment + child_rot * n + s.frame.r.cross(f);
         tau[i] = joint_effort(dh[i].joint, s.frame.axis, f, n);
@@ -209,7 +227,8 @@ pub(crate) fn rnea_unchecked<T: Real>(
         ),
     };
     let mut tau = vec![T::from(0.0); n];
-    backward_recursion(robot.dh(), robot.inertial_parameters(), &motion, tip, &mut tau);
+    let at_rest = dq.is_none() && ddq.is_none();
+    backward_recursion(robot.dh(), robot.inertial_parameters(), &motion, tip, at_rest, &mut tau);
     tau
 }
 
