@@ -10,7 +10,12 @@ fn robot(n: usize) -> Robot {
     let links = (0..n)
         .map(|i| {
             let x = i as f64;
-            DhLink::revolute(if i % 2 == 0 { 1.5707963 } else { -1.5707963 }, 0.1 + 0.01 * x, 0.2, 0.1 * x)
+            DhLink::revolute(
+                if i % 2 == 0 { 1.3 } else { -1.1 },
+                0.1 + 0.01 * x,
+                0.2,
+                0.1 * x,
+            )
         })
         .collect();
     let bodies = (0..n)
@@ -30,7 +35,10 @@ fn time<R>(label: &str, iters: u32, mut f: impl FnMut() -> R) {
     for _ in 0..iters {
         black_box(f());
     }
-    println!("{label:<32} {:>8.3} µs", start.elapsed().as_secs_f64() * 1e6 / iters as f64);
+    println!(
+        "{label:<32} {:>8.3} µs",
+        start.elapsed().as_secs_f64() * 1e6 / iters as f64
+    );
 }
 
 fn main() {
@@ -42,13 +50,25 @@ fn main() {
         let ddq: Vec<f64> = (0..n).map(|i| 0.3 * (i as f64).sin()).collect();
         let iters = if n == 6 { 200_000 } else { 20_000 };
         println!("n = {n}");
-        time("rnea (generic, f64)", iters, || rnea(&r, black_box(&q), &dq, &ddq, Gravity::On, None));
-        time("inverse_dynamics (validated)", iters, || inverse_dynamics(&r, black_box(&q), &dq, &ddq, Gravity::On, None));
+        time("rnea (generic, f64)", iters, || {
+            rnea(&r, black_box(&q), &dq, &ddq, Gravity::On, None)
+        });
+        time("inverse_dynamics (validated)", iters, || {
+            inverse_dynamics(&r, black_box(&q), &dq, &ddq, Gravity::On, None)
+        });
         time("crba (generic, Vec)", iters, || crba(&r, black_box(&q)));
-        time("inertia_matrix (faer Mat)", iters, || inertia_matrix(&r, black_box(&q)));
+        time("inertia_matrix (faer Mat)", iters, || {
+            inertia_matrix(&r, black_box(&q))
+        });
         time("gravity_terms", iters, || gravity_terms(&r, black_box(&q)));
-        time("coriolis_matrix S", iters / 4, || coriolis_matrix(&r, black_box(&q), &dq));
-        time("inertia_matrix_rate (Ṁ)", iters / 4, || inertia_matrix_rate(&r, black_box(&q), &dq));
-        time("forward_dynamics", iters / 4, || forward_dynamics(&r, black_box(&q), &dq, &ddq));
+        time("coriolis_matrix S", iters / 4, || {
+            coriolis_matrix(&r, black_box(&q), &dq)
+        });
+        time("inertia_matrix_rate (Ṁ)", iters / 4, || {
+            inertia_matrix_rate(&r, black_box(&q), &dq)
+        });
+        time("forward_dynamics", iters / 4, || {
+            forward_dynamics(&r, black_box(&q), &dq, &ddq)
+        });
     }
 }

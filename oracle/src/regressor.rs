@@ -32,12 +32,19 @@ use faer::Mat;
 pub const PARAMETERS_PER_LINK: usize = 10;
 
 /// Names of the ten per-link parameters, in column order.
-pub const PARAMETER_NAMES: [&str; 10] =
-    ["m", "mc_x", "mc_y", "mc_z", "I_xx", "I_xy", "I_xz", "I_yy", "I_yz", "I_zz"];
+pub const PARAMETER_NAMES: [&str; 10] = [
+    "m", "mc_x", "mc_y", "mc_z", "I_xx", "I_xy", "I_xz", "I_yy", "I_yz", "I_zz",
+];
 
 /// The standard regressor `Y(q, q̇, q̈)` (`n × 10n`) of a chain under gravity `gravity`
 /// (base frame): `Y π = NE(q, q̇, q̈)` for every parameter vector `π`.
-pub fn regressor(chain: &Chain, gravity: [f64; 3], q: &[f64], dq: &[f64], ddq: &[f64]) -> Result<Mat<f64>> {
+pub fn regressor(
+    chain: &Chain,
+    gravity: [f64; 3],
+    q: &[f64],
+    dq: &[f64],
+    ddq: &[f64],
+) -> Result<Mat<f64>> {
     chain.check_joints("q", q)?;
     chain.check_joints("q̇", dq)?;
     chain.check_joints("q̈", ddq)?;
@@ -49,7 +56,15 @@ pub fn regressor(chain: &Chain, gravity: [f64; 3], q: &[f64], dq: &[f64], ddq: &
 }
 
 /// Writes `Y(q, q̇, q̈)` into rows `row0..row0 + n` of `out`.
-fn regressor_into(chain: &Chain, gravity: [f64; 3], q: &[f64], dq: &[f64], ddq: &[f64], out: &mut Mat<f64>, row0: usize) {
+fn regressor_into(
+    chain: &Chain,
+    gravity: [f64; 3],
+    q: &[f64],
+    dq: &[f64],
+    ddq: &[f64],
+    out: &mut Mat<f64>,
+    row0: usize,
+) {
     let mut motion = Vec::with_capacity(chain.dof());
     let links = dh_constants(chain);
     forward_recursion(&links, q, Some(dq), Some(ddq), gravity, false, &mut motion);
@@ -57,7 +72,8 @@ fn regressor_into(chain: &Chain, gravity: [f64; 3], q: &[f64], dq: &[f64], ddq: 
         for k in 0..PARAMETERS_PER_LINK {
             let mut unit = [0.0; PARAMETERS_PER_LINK];
             unit[k] = 1.0;
-            let (mut f, moment) = link_wrench(&InertialParameters::from_vector(&unit).lift(), state);
+            let (mut f, moment) =
+                link_wrench(&InertialParameters::from_vector(&unit).lift(), state);
             let mut n = moment + state.frame.r.cross(f);
             let col = PARAMETERS_PER_LINK * i + k;
             out[(row0 + i, col)] = joint_effort(links[i].joint, state.frame.axis, f, n);
@@ -90,7 +106,13 @@ pub struct BaseParameterOptions {
 
 impl Default for BaseParameterOptions {
     fn default() -> Self {
-        BaseParameterOptions { samples: 0, seed: 0x5eed_2024_0424, zero_rtol: 1e-9, trusted_rtol: 1e-6, free: None }
+        BaseParameterOptions {
+            samples: 0,
+            seed: 0x5eed_2024_0424,
+            zero_rtol: 1e-9,
+            trusted_rtol: 1e-6,
+            free: None,
+        }
     }
 }
 
@@ -121,16 +143,28 @@ impl BaseParameters {
 
     /// `β = combination · π`.
     pub fn base_vector(&self, standard: &[f64]) -> Result<Vec<f64>> {
-        ensure_len("standard parameter vector π", self.combination.ncols(), standard.len())?;
+        ensure_len(
+            "standard parameter vector π",
+            self.combination.ncols(),
+            standard.len(),
+        )?;
         let c = &self.combination;
-        Ok((0..c.nrows()).map(|r| (0..c.ncols()).map(|k| c[(r, k)] * standard[k]).sum()).collect())
+        Ok((0..c.nrows())
+            .map(|r| (0..c.ncols()).map(|k| c[(r, k)] * standard[k]).sum())
+            .collect())
     }
 
     /// `Y_base`: the independent columns of a standard regressor.
     pub fn base_regressor(&self, standard_regressor: &Mat<f64>) -> Result<Mat<f64>> {
         let y = standard_regressor;
-        ensure_len("columns of the standard regressor", self.combination.ncols(), y.ncols())?;
-        Ok(Mat::from_fn(y.nrows(), self.count(), |r, c| y[(r, self.independent[c])]))
+        ensure_len(
+            "columns of the standard regressor",
+            self.combination.ncols(),
+            y.ncols(),
+        )?;
+        Ok(Mat::from_fn(y.nrows(), self.count(), |r, c| {
+            y[(r, self.independent[c])]
+        }))
     }
 }
 
@@ -153,7 +187,11 @@ impl SplitMix64 {
 
 /// The base parameters of `chain` under `gravity`, by rank-revealing QR of the regressor
 /// stacked over random states `q ∈ [−π, π]ⁿ`, `q̇, q̈ ∈ [−2, 2]ⁿ` (module documentation).
-pub fn base_parameters(chain: &Chain, gravity: [f64; 3], options: &BaseParameterOptions) -> Result<BaseParameters> {
+pub fn base_parameters(
+    chain: &Chain,
+    gravity: [f64; 3],
+    options: &BaseParameterOptions,
+) -> Result<BaseParameters> {
     ensure_finite("gravity", &gravity)?;
     let n = chain.dof();
     let all = PARAMETERS_PER_LINK * n;
@@ -167,9 +205,17 @@ pub fn base_parameters(chain: &Chain, gravity: [f64; 3], options: &BaseParameter
     let fixed_zero: Vec<usize> = (0..all).filter(|k| !free.contains(k)).collect();
     let cols = free.len();
     if cols == 0 {
-        return Err(OracleError::Shape { what: "free parameters".into(), expected: "at least one".into(), got: "0".into() });
+        return Err(OracleError::Shape {
+            what: "free parameters".into(),
+            expected: "at least one".into(),
+            got: "0".into(),
+        });
     }
-    let samples = if options.samples == 0 { (10 * n).max(40) } else { options.samples };
+    let samples = if options.samples == 0 {
+        (10 * n).max(40)
+    } else {
+        options.samples
+    };
     let mut rng = SplitMix64(options.seed);
     let mut w_all = Mat::zeros(samples * n, all);
     let pi = std::f64::consts::PI;
@@ -183,7 +229,10 @@ pub fn base_parameters(chain: &Chain, gravity: [f64; 3], options: &BaseParameter
     let norms: Vec<f64> = (0..cols).map(|c| w.col(c).norm_l2()).collect();
     let largest = norms.iter().fold(0.0f64, |a, &b| a.max(b));
     // Column scale: exactly-zero columns (parameters that never act) keep scale 1.
-    let scale: Vec<f64> = norms.iter().map(|&v| if v > 1e-14 * largest { v } else { 1.0 }).collect();
+    let scale: Vec<f64> = norms
+        .iter()
+        .map(|&v| if v > 1e-14 * largest { v } else { 1.0 })
+        .collect();
     let scaled = Mat::from_fn(w.nrows(), cols, |r, c| w[(r, c)] / scale[c]);
     let qr = scaled.col_piv_qr();
     let r = qr.thin_R();
@@ -197,9 +246,13 @@ pub fn base_parameters(chain: &Chain, gravity: [f64; 3], options: &BaseParameter
         });
     }
     let diagonal_ratios: Vec<f64> = (0..k_max).map(|k| r[(k, k)].abs() / r00).collect();
-    let p = diagonal_ratios.iter().take_while(|&&x| x > options.zero_rtol).count();
-    if let Some(&ambiguous) =
-        diagonal_ratios.iter().find(|&&x| x > options.zero_rtol && x < options.trusted_rtol)
+    let p = diagonal_ratios
+        .iter()
+        .take_while(|&&x| x > options.zero_rtol)
+        .count();
+    if let Some(&ambiguous) = diagonal_ratios
+        .iter()
+        .find(|&&x| x > options.zero_rtol && x < options.trusted_rtol)
     {
         return Err(OracleError::AmbiguousRank {
             what: "stacked regressor (scaled columns)".into(),
@@ -221,7 +274,9 @@ pub fn base_parameters(chain: &Chain, gravity: [f64; 3], options: &BaseParameter
         }
     }
     let (ind_cols, dep_cols) = (&perm[..p], &perm[p..]);
-    let k = Mat::from_fn(p, dep, |a, b| k_scaled[(a, b)] * scale[dep_cols[b]] / scale[ind_cols[a]]);
+    let k = Mat::from_fn(p, dep, |a, b| {
+        k_scaled[(a, b)] * scale[dep_cols[b]] / scale[ind_cols[a]]
+    });
     // Residual of W_dep ≈ W_ind K on the unscaled data.
     let w_max = w.as_ref().norm_max();
     let mut residual = 0.0f64;
@@ -250,7 +305,14 @@ pub fn base_parameters(chain: &Chain, gravity: [f64; 3], options: &BaseParameter
             combination[(row, free[dep_cols[b]])] = k[(a, b)];
         }
     }
-    Ok(BaseParameters { independent, dependent, fixed_zero, combination, diagonal_ratios, residual })
+    Ok(BaseParameters {
+        independent,
+        dependent,
+        fixed_zero,
+        combination,
+        diagonal_ratios,
+        residual,
+    })
 }
 
 /// `Y_base(q, q̇, q̈)` (`n × p`) with `Y_base β = τ`.

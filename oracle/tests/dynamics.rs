@@ -64,7 +64,10 @@ fn ne0_at_rest_is_zero_in_free_space_and_j_transpose_f_e_with_a_wrench() {
         let wrench = Wrench::from_slice(&fe).unwrap();
         let u = inverse_dynamics(&robot, &q, &zero, &zero, Gravity::Off, Some(&wrench)).unwrap();
         let jt_fe = mat_tr_vec(&jacobian(robot.chain(), &q).unwrap(), &fe);
-        assert!(max_abs_diff(&u, &jt_fe) < 1e-10 * 100.0, "{u:?} vs {jt_fe:?}");
+        assert!(
+            max_abs_diff(&u, &jt_fe) < 1e-10 * 100.0,
+            "{u:?} vs {jt_fe:?}"
+        );
     }
 }
 
@@ -92,7 +95,11 @@ fn kinetic_energy_is_half_the_inertia_quadratic_form() {
     for robot in robots() {
         let (q, dq, _) = random_state(&mut rng, robot.dof());
         let m = inertia_matrix(&robot, &q).unwrap();
-        let quad: f64 = 0.5 * dq.iter().zip(mat_vec(&m, &dq)).map(|(a, b)| a * b).sum::<f64>();
+        let quad: f64 = 0.5
+            * dq.iter()
+                .zip(mat_vec(&m, &dq))
+                .map(|(a, b)| a * b)
+                .sum::<f64>();
         let t = kinetic_energy(&robot, &q, &dq).unwrap();
         assert!((quad - t).abs() < TOL * (1.0 + t), "{quad} vs {t}");
     }
@@ -145,11 +152,22 @@ fn automatic_derivatives_of_m_agree_with_central_differences() {
         };
         let fd = (&shifted(h) - &shifted(-h)) * oracle::faer::Scale(1.0 / (2.0 * h));
         let ad = mdot(&robot, &q, &dq).unwrap();
-        assert!(mat_max_abs(&(&fd - &ad)) < 1e-6 * (1.0 + mat_max_abs(&ad)), "{fd:?} vs {ad:?}");
+        assert!(
+            mat_max_abs(&(&fd - &ad)) < 1e-6 * (1.0 + mat_max_abs(&ad)),
+            "{fd:?} vs {ad:?}"
+        );
         let partials = inertia_matrix_partials(&robot, &q).unwrap();
-        let combined = partials.iter().zip(&dq).fold(Mat::zeros(n, n), |acc, (p, &v)| acc + p * oracle::faer::Scale(v));
+        let combined = partials
+            .iter()
+            .zip(&dq)
+            .fold(Mat::zeros(n, n), |acc, (p, &v)| {
+                acc + p * oracle::faer::Scale(v)
+            });
         assert!(mat_max_abs(&(&combined - &ad)) < 1e-12 * (1.0 + mat_max_abs(&ad)));
-        assert_eq!(inertia_matrix_partial(&robot, &q, n - 1).unwrap(), partials[n - 1]);
+        assert_eq!(
+            inertia_matrix_partial(&robot, &q, n - 1).unwrap(),
+            partials[n - 1]
+        );
     }
 }
 
@@ -177,13 +195,18 @@ fn energy_rate_is_the_power_of_the_joint_efforts() {
         let ddq = forward_dynamics(&robot, &q, &dq, &tau).unwrap();
         let h = 1e-5;
         let e_at = |s: f64| {
-            let qs: Vec<f64> = (0..n).map(|i| q[i] + s * dq[i] + 0.5 * s * s * ddq[i]).collect();
+            let qs: Vec<f64> = (0..n)
+                .map(|i| q[i] + s * dq[i] + 0.5 * s * s * ddq[i])
+                .collect();
             let vs: Vec<f64> = (0..n).map(|i| dq[i] + s * ddq[i]).collect();
             energy(&robot, &qs, &vs).unwrap().total
         };
         let e_dot = (e_at(h) - e_at(-h)) / (2.0 * h);
         let power: f64 = dq.iter().zip(&tau).map(|(a, b)| a * b).sum();
-        assert!((e_dot - power).abs() < 1e-5 * (1.0 + power.abs()), "Ė = {e_dot}, q̇ᵀτ = {power}");
+        assert!(
+            (e_dot - power).abs() < 1e-5 * (1.0 + power.abs()),
+            "Ė = {e_dot}, q̇ᵀτ = {power}"
+        );
         // and forward dynamics inverts inverse dynamics
         let back = inverse_dynamics(&robot, &q, &dq, &ddq, Gravity::On, None).unwrap();
         assert!(max_abs_diff(&back, &tau) < 1e-8);

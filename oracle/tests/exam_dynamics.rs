@@ -64,7 +64,10 @@ fn exercise2_inertia_and_velocity_terms_match_the_solution() {
             }
         }
         let c = velocity_terms(&robot, &q, &dq).unwrap();
-        let expected_c = [-2.0 * a2 * dq[0] * dq[1] * c2 * s2, a2 * dq[0] * dq[0] * c2 * s2];
+        let expected_c = [
+            -2.0 * a2 * dq[0] * dq[1] * c2 * s2,
+            a2 * dq[0] * dq[0] * c2 * s2,
+        ];
         assert!(max_abs_diff(&c, &expected_c) < 1e-13);
         let s = coriolis_matrix(&robot, &q, &dq).unwrap();
         let expected_s = [
@@ -97,17 +100,22 @@ fn exercise2_gravity_first_component_is_the_matlab_one() {
         let (s1, c1) = q[0].sin_cos();
         let (s2, c2) = q[1].sin_cos();
         let g = gravity_terms(&robot, &q).unwrap();
-        let matlab = [a4 * g0 * c2 * s1 + a5 * g0 * s1 + a6 * g0 * c1, a4 * g0 * c1 * s2];
+        let matlab = [
+            a4 * g0 * c2 * s1 + a5 * g0 * s1 + a6 * g0 * c1,
+            a4 * g0 * c1 * s2,
+        ];
         assert!(max_abs_diff(&g, &matlab) < 1e-12, "{g:?} vs {matlab:?}");
         let text_g1 = a4 * g0 * c1 * s2 + a5 * g0 * s1 + a6 * g0 * c1;
         worst_text = worst_text.max((g[0] - text_g1).abs());
         let u = potential_energy(&robot, &q).unwrap();
         let u_solution = g0 * m1 * (rx * c1 - rz * s1) + g0 * m2 * l * c1 * c2;
-        // U of the oracle is referred to the base origin; the solution drops the constant 0
-        // too (gravity along −x0, so p_x is what matters).
+        // both referred to the base origin (no additive constant)
         assert!((u - u_solution).abs() < 1e-12, "{u} vs {u_solution}");
     }
-    assert!(worst_text > 0.1, "the text formula would match: {worst_text}");
+    assert!(
+        worst_text > 0.1,
+        "the text formula would match: {worst_text}"
+    );
     // The numbers reported in the notes: q = (0.3, 1.1).
     let q = [0.3, 1.1];
     let g = gravity_terms(&robot, &q).unwrap();
@@ -135,10 +143,27 @@ fn exercise2_regressor_entry_y22_is_the_matlab_one() {
         let (s1, c1) = q[0].sin_cos();
         let (s2, c2) = q[1].sin_cos();
         let y = [
-            [ddq[0], c2 * c2 * ddq[0] - 2.0 * s2 * c2 * dq[0] * dq[1], 0.0, g0 * s1 * c2, g0 * s1, g0 * c1],
-            [0.0, dq[0] * dq[0] * (2.0 * q[1]).sin() / 2.0, ddq[1], g0 * c1 * s2, 0.0, 0.0],
+            [
+                ddq[0],
+                c2 * c2 * ddq[0] - 2.0 * s2 * c2 * dq[0] * dq[1],
+                0.0,
+                g0 * s1 * c2,
+                g0 * s1,
+                g0 * c1,
+            ],
+            [
+                0.0,
+                dq[0] * dq[0] * (2.0 * q[1]).sin() / 2.0,
+                ddq[1],
+                g0 * c1 * s2,
+                0.0,
+                0.0,
+            ],
         ];
-        let ya: Vec<f64> = y.iter().map(|row| row.iter().zip(&a).map(|(y, a)| y * a).sum()).collect();
+        let ya: Vec<f64> = y
+            .iter()
+            .map(|row| row.iter().zip(&a).map(|(y, a)| y * a).sum())
+            .collect();
         let tau = inverse_dynamics(&robot, &q, &dq, &ddq, Gravity::On, None).unwrap();
         assert!(max_abs_diff(&ya, &tau) < 1e-12, "{ya:?} vs {tau:?}");
         let text_tau2 = ya[1] + a[1] * (s2 * c2 * dq[0] * dq[1] - y[1][1]);
@@ -165,10 +190,24 @@ fn exercise2_inverse_dynamics_along_the_desired_motion() {
     let [_, a2, _, a4, a5, a6] = ex.coefficients();
     let g0 = ex.g0;
     for t in [0.0, 0.4, 1.3, 2.9] {
-        let tau = inverse_dynamics(&robot, &[2.0 * t, PI / 4.0], &[2.0, 0.0], &[0.0, 0.0], Gravity::On, None).unwrap();
+        let tau = inverse_dynamics(
+            &robot,
+            &[2.0 * t, PI / 4.0],
+            &[2.0, 0.0],
+            &[0.0, 0.0],
+            Gravity::On,
+            None,
+        )
+        .unwrap();
         let h = 2f64.sqrt() / 2.0;
-        let expected = [(a5 * g0 + a4 * h * g0) * (2.0 * t).sin() + a6 * g0 * (2.0 * t).cos(), 2.0 * a2 + a4 * h * g0 * (2.0 * t).cos()];
-        assert!(max_abs_diff(&tau, &expected) < 1e-12, "{tau:?} vs {expected:?}");
+        let expected = [
+            (a5 * g0 + a4 * h * g0) * (2.0 * t).sin() + a6 * g0 * (2.0 * t).cos(),
+            2.0 * a2 + a4 * h * g0 * (2.0 * t).cos(),
+        ];
+        assert!(
+            max_abs_diff(&tau, &expected) < 1e-12,
+            "{tau:?} vs {expected:?}"
+        );
     }
 }
 
@@ -185,7 +224,10 @@ fn exercise2_has_six_base_parameters() {
     for k in [2, 3, 5, 6, 8] {
         free[10 + k] = false;
     }
-    let options = BaseParameterOptions { free: Some(free), ..Default::default() };
+    let options = BaseParameterOptions {
+        free: Some(free),
+        ..Default::default()
+    };
     let base = base_parameters(robot.chain(), robot.gravity(), &options).unwrap();
     assert_eq!(base.count(), 6, "ratios {:?}", base.diagonal_ratios);
     let beta = base.base_vector(&robot.parameter_vector()).unwrap();

@@ -40,8 +40,16 @@ fn newton_euler_is_additive_in_the_standard_parameters() {
         .iter()
         .zip(robot_b.inertial_parameters())
         .map(|(a, b)| {
-            let sum: Vec<f64> = a.to_vector().iter().zip(b.to_vector()).map(|(x, y)| x + y).collect();
-            RigidBody::from_inertial_parameters(&InertialParameters::from_vector(&sum.try_into().unwrap())).unwrap()
+            let sum: Vec<f64> = a
+                .to_vector()
+                .iter()
+                .zip(b.to_vector())
+                .map(|(x, y)| x + y)
+                .collect();
+            RigidBody::from_inertial_parameters(&InertialParameters::from_vector(
+                &sum.try_into().unwrap(),
+            ))
+            .unwrap()
         })
         .collect();
     let robot_sum = Robot::new(robot_a.chain().clone(), bodies_sum, robot_a.gravity()).unwrap();
@@ -67,7 +75,12 @@ fn base_regressor_times_base_parameters_is_newton_euler() {
     oracle::init();
     let mut rng = Rng(33);
     for robot in robots().into_iter().take(5) {
-        let base = base_parameters(robot.chain(), robot.gravity(), &BaseParameterOptions::default()).unwrap();
+        let base = base_parameters(
+            robot.chain(),
+            robot.gravity(),
+            &BaseParameterOptions::default(),
+        )
+        .unwrap();
         let n = robot.dof();
         assert!(base.count() <= 10 * n && base.count() >= n);
         assert_eq!(base.independent.len() + base.dependent.len(), 10 * n);
@@ -77,7 +90,11 @@ fn base_regressor_times_base_parameters_is_newton_euler() {
             let y = regressor(robot.chain(), robot.gravity(), &q, &dq, &ddq).unwrap();
             let tau = inverse_dynamics(&robot, &q, &dq, &ddq, Gravity::On, None).unwrap();
             let yb = base.base_regressor(&y).unwrap();
-            assert!(max_abs_diff(&mat_vec(&yb, &beta), &tau) < 1e-8, "n = {n}, p = {}", base.count());
+            assert!(
+                max_abs_diff(&mat_vec(&yb, &beta), &tau) < 1e-8,
+                "n = {n}, p = {}",
+                base.count()
+            );
         }
     }
 }
@@ -99,13 +116,25 @@ fn planar_2r_base_parameter_counts() {
             free[10 * link + k] = true; // m, m c_x, I_zz
         }
     }
-    let on_axis = base_parameters(&chain, gravity, &BaseParameterOptions { free: Some(free), ..Default::default() }).unwrap();
+    let on_axis = base_parameters(
+        &chain,
+        gravity,
+        &BaseParameterOptions {
+            free: Some(free),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert_eq!(on_axis.count(), 4, "{:?}", on_axis.diagonal_ratios);
     assert_eq!(on_axis.fixed_zero.len(), 14);
 }
 
 fn body(mass: f64, inertia: [[f64; 3]; 3]) -> RigidBody {
-    RigidBody { mass, com: [0.0, 0.0, 0.1], inertia }
+    RigidBody {
+        mass,
+        com: [0.0, 0.0, 0.1],
+        inertia,
+    }
 }
 
 fn physical_why(e: OracleError) -> String {
@@ -119,17 +148,49 @@ fn physical_why(e: OracleError) -> String {
 fn invalid_inertias_are_rejected_with_precise_messages() {
     let diag = |a: f64, b: f64, c: f64| [[a, 0.0, 0.0], [0.0, b, 0.0], [0.0, 0.0, c]];
     assert!(body(1.0, diag(0.1, 0.2, 0.25)).validate_strict().is_ok());
-    let neg = physical_why(body(-1.0, diag(0.1, 0.1, 0.1)).validate_strict().unwrap_err());
+    let neg = physical_why(
+        body(-1.0, diag(0.1, 0.1, 0.1))
+            .validate_strict()
+            .unwrap_err(),
+    );
     assert_eq!(neg, "negative mass -1 kg");
-    let asym = physical_why(body(1.0, [[0.1, 0.01, 0.0], [0.02, 0.1, 0.0], [0.0, 0.0, 0.1]]).validate_strict().unwrap_err());
-    assert!(asym.starts_with("inertia tensor is not symmetric: I[0][1] = 0.01 but I[1][0] = 0.02"), "{asym}");
-    let tri = physical_why(body(1.0, diag(0.1, 0.2, 0.5)).validate_strict().unwrap_err());
+    let asym = physical_why(
+        body(1.0, [[0.1, 0.01, 0.0], [0.02, 0.1, 0.0], [0.0, 0.0, 0.1]])
+            .validate_strict()
+            .unwrap_err(),
+    );
+    assert!(
+        asym.starts_with("inertia tensor is not symmetric: I[0][1] = 0.01 but I[1][0] = 0.02"),
+        "{asym}"
+    );
+    let tri = physical_why(
+        body(1.0, diag(0.1, 0.2, 0.5))
+            .validate_strict()
+            .unwrap_err(),
+    );
     assert!(tri.starts_with("principal moments violate the triangle inequality: I1 + I2 = 3.000000e-1 < I3 = 5.000000e-1"), "{tri}");
-    let indefinite = physical_why(body(1.0, diag(-0.1, 0.2, 0.2)).validate_strict().unwrap_err());
-    assert!(indefinite.starts_with("inertia tensor is not positive semidefinite"), "{indefinite}");
-    let massless = physical_why(body(0.0, diag(0.1, 0.1, 0.1)).validate_strict().unwrap_err());
-    assert!(massless.starts_with("massless body with non-zero inertia"), "{massless}");
-    assert!(matches!(body(f64::NAN, diag(0.1, 0.1, 0.1)).validate_strict(), Err(OracleError::NonFinite { .. })));
+    let indefinite = physical_why(
+        body(1.0, diag(-0.1, 0.2, 0.2))
+            .validate_strict()
+            .unwrap_err(),
+    );
+    assert!(
+        indefinite.starts_with("inertia tensor is not positive semidefinite"),
+        "{indefinite}"
+    );
+    let massless = physical_why(
+        body(0.0, diag(0.1, 0.1, 0.1))
+            .validate_strict()
+            .unwrap_err(),
+    );
+    assert!(
+        massless.starts_with("massless body with non-zero inertia"),
+        "{massless}"
+    );
+    assert!(matches!(
+        body(f64::NAN, diag(0.1, 0.1, 0.1)).validate_strict(),
+        Err(OracleError::NonFinite { .. })
+    ));
     // a thin rod (I1 ≈ 0, I2 = I3) and a flat plate (I1 + I2 = I3) are limits, accepted
     assert!(body(1.0, diag(0.0, 0.3, 0.3)).validate_strict().is_ok());
     assert!(body(1.0, diag(0.1, 0.2, 0.3)).validate_strict().is_ok());
@@ -139,7 +200,10 @@ fn invalid_inertias_are_rejected_with_precise_messages() {
 fn robot_construction_checks_lengths_and_names_the_link() {
     let chain = Chain::planar(&[1.0, 1.0]).unwrap();
     let good = RigidBody::with_diagonal_inertia(1.0, [0.5, 0.0, 0.0], 0.01, 0.1, 0.1);
-    assert!(matches!(Robot::new(chain.clone(), vec![good], [0.0, -9.81, 0.0]), Err(OracleError::Shape { .. })));
+    assert!(matches!(
+        Robot::new(chain.clone(), vec![good], [0.0, -9.81, 0.0]),
+        Err(OracleError::Shape { .. })
+    ));
     let bad = RigidBody::with_diagonal_inertia(1.0, [0.5, 0.0, 0.0], 0.01, 0.1, 0.5);
     match Robot::new(chain, vec![good, bad], [0.0, -9.81, 0.0]) {
         Err(OracleError::Physical { what, .. }) => assert_eq!(what, "body of link 2"),
@@ -203,7 +267,9 @@ fn forward_dynamics_rejects_an_indefinite_inertia_matrix() {
     let chain = Chain::new(vec![DhLink::revolute(0.0, 0.5, 0.0, 0.0)]).unwrap();
     let body = RigidBody::with_diagonal_inertia(0.0, [0.0; 3], 0.0, 0.0, -1.0);
     let (robot, warnings) = Robot::new_lenient(chain, vec![body], [0.0, 0.0, -9.81]).unwrap();
-    assert!(warnings.iter().any(|w| w.issue == Issue::NegativePrincipalMoment));
+    assert!(warnings
+        .iter()
+        .any(|w| w.issue == Issue::NegativePrincipalMoment));
     match forward_dynamics(&robot, &[0.0], &[0.0], &[1.0]) {
         Err(OracleError::Physical { what, why }) => {
             assert_eq!(what, "inertia matrix M(q)");

@@ -87,7 +87,9 @@ impl InertialParameters {
     pub fn to_vector(&self) -> [f64; 10] {
         let [hx, hy, hz] = self.first_moment;
         let i = &self.inertia_origin;
-        [self.mass, hx, hy, hz, i[0][0], i[0][1], i[0][2], i[1][1], i[1][2], i[2][2]]
+        [
+            self.mass, hx, hy, hz, i[0][0], i[0][1], i[0][2], i[1][1], i[1][2], i[2][2],
+        ]
     }
 
     /// The inverse of [`to_vector`](Self::to_vector) (any real vector, physical or not).
@@ -120,12 +122,20 @@ pub(crate) struct LinkInertia<T> {
 impl RigidBody {
     /// A point mass `mass` at `com` (zero barycentric inertia).
     pub fn point_mass(mass: f64, com: [f64; 3]) -> Self {
-        RigidBody { mass, com, inertia: [[0.0; 3]; 3] }
+        RigidBody {
+            mass,
+            com,
+            inertia: [[0.0; 3]; 3],
+        }
     }
 
     /// A body with a diagonal barycentric inertia `diag(ixx, iyy, izz)`.
     pub fn with_diagonal_inertia(mass: f64, com: [f64; 3], ixx: f64, iyy: f64, izz: f64) -> Self {
-        RigidBody { mass, com, inertia: [[ixx, 0.0, 0.0], [0.0, iyy, 0.0], [0.0, 0.0, izz]] }
+        RigidBody {
+            mass,
+            com,
+            inertia: [[ixx, 0.0, 0.0], [0.0, iyy, 0.0], [0.0, 0.0, izz]],
+        }
     }
 
     /// The standard parameters about the frame origin: `h = m c`,
@@ -139,7 +149,11 @@ impl RigidBody {
                 *x += m * (if j == k { cc } else { 0.0 } - c[j] * c[k]);
             }
         }
-        InertialParameters { mass: m, first_moment: c.map(|x| m * x), inertia_origin: io }
+        InertialParameters {
+            mass: m,
+            first_moment: c.map(|x| m * x),
+            inertia_origin: io,
+        }
     }
 
     /// The body with the given standard parameters: `c = h / m`,
@@ -155,7 +169,11 @@ impl RigidBody {
                     why: format!("zero mass with non-zero first moment {h:?} kg·m"),
                 });
             }
-            return Ok(RigidBody { mass: 0.0, com: [0.0; 3], inertia: p.inertia_origin });
+            return Ok(RigidBody {
+                mass: 0.0,
+                com: [0.0; 3],
+                inertia: p.inertia_origin,
+            });
         }
         let c = h.map(|x| x / m);
         let cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
@@ -165,7 +183,11 @@ impl RigidBody {
                 *x -= m * (if j == k { cc } else { 0.0 } - c[j] * c[k]);
             }
         }
-        Ok(RigidBody { mass: m, com: c, inertia })
+        Ok(RigidBody {
+            mass: m,
+            com: c,
+            inertia,
+        })
     }
 
     /// Principal moments of the (symmetrised) barycentric inertia, non-decreasing.
@@ -177,7 +199,10 @@ impl RigidBody {
     pub fn validate_strict(&self) -> Result<()> {
         match self.validate_lenient()?.into_iter().next() {
             None => Ok(()),
-            Some(w) => Err(OracleError::Physical { what: "rigid body".into(), why: w.message }),
+            Some(w) => Err(OracleError::Physical {
+                what: "rigid body".into(),
+                why: w.message,
+            }),
         }
     }
 
@@ -188,7 +213,10 @@ impl RigidBody {
         ensure_finite("body mass", &[self.mass])?;
         ensure_finite("body centre of mass", &self.com)?;
         ensure_finite("body inertia", self.inertia.as_flattened())?;
-        let physical = |why: String| OracleError::Physical { what: "rigid body".into(), why };
+        let physical = |why: String| OracleError::Physical {
+            what: "rigid body".into(),
+            why,
+        };
         if self.mass < 0.0 {
             return Err(physical(format!("negative mass {} kg", self.mass)));
         }
@@ -204,7 +232,11 @@ impl RigidBody {
             }
         }
         let mut warnings = Vec::new();
-        let warn = |issue, message| Warning { link: None, issue, message };
+        let warn = |issue, message| Warning {
+            link: None,
+            issue,
+            message,
+        };
         if self.mass == 0.0 && scale > 0.0 {
             warnings.push(warn(
                 Issue::MasslessWithInertia,

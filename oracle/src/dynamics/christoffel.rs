@@ -11,8 +11,8 @@
 //! [`coriolis_matrix`] evaluates the same `S` in `O(n²)` without derivatives
 //! ([`super::coriolis`]); the tests check it against the contraction of the exact `Γ_ijk`.
 
-use super::inertia_matrix::crba_unchecked;
 use super::coriolis::coriolis_unchecked;
+use super::inertia_matrix::crba_unchecked;
 use super::robot::Robot;
 use crate::error::{OracleError, Result};
 use crate::scalar::seed;
@@ -47,7 +47,9 @@ pub fn inertia_matrix_partial(robot: &Robot, q: &[f64], k: usize) -> Result<Mat<
 pub fn inertia_matrix_partials(robot: &Robot, q: &[f64]) -> Result<Vec<Mat<f64>>> {
     robot.chain().check_joints("q", q)?;
     let n = robot.dof();
-    Ok((0..n).map(|k| directional_derivative(robot, q, &unit(n, k))).collect())
+    Ok((0..n)
+        .map(|k| directional_derivative(robot, q, &unit(n, k)))
+        .collect())
 }
 
 /// `Ṁ(q, q̇) = Σ_k ∂M/∂q_k q̇_k`, exact (one dual CRBA).
@@ -75,7 +77,10 @@ impl ChristoffelSymbols {
     }
     /// `Γ_ijk = ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)`. Panics if an index is `≥ n`.
     pub fn get(&self, i: usize, j: usize, k: usize) -> f64 {
-        assert!(i < self.n && j < self.n && k < self.n, "Christoffel index out of range");
+        assert!(
+            i < self.n && j < self.n && k < self.n,
+            "Christoffel index out of range"
+        );
         self.values[(i * self.n + j) * self.n + k]
     }
     /// The symmetric matrix `C_i` with entries `(C_i)_jk = Γ_ijk`, so that
@@ -86,7 +91,9 @@ impl ChristoffelSymbols {
     /// `S_ij = Σ_k Γ_ijk q̇_k`.
     pub fn contract(&self, dq: &[f64]) -> Result<Mat<f64>> {
         crate::error::ensure_len("q̇", self.n, dq.len())?;
-        Ok(Mat::from_fn(self.n, self.n, |i, j| (0..self.n).map(|k| self.get(i, j, k) * dq[k]).sum()))
+        Ok(Mat::from_fn(self.n, self.n, |i, j| {
+            (0..self.n).map(|k| self.get(i, j, k) * dq[k]).sum()
+        }))
     }
 }
 

@@ -46,7 +46,10 @@ fn put(m: &mut Sm, r: usize, c: usize, b: &[[f64; 3]; 3], s: f64) {
 
 /// `crm(v)`: `v × m = crm(v) m` for motion vectors.
 fn crm(v: &Sv) -> Sm {
-    let (w, u) = (skew(Vec3([v[0], v[1], v[2]])), skew(Vec3([v[3], v[4], v[5]])));
+    let (w, u) = (
+        skew(Vec3([v[0], v[1], v[2]])),
+        skew(Vec3([v[3], v[4], v[5]])),
+    );
     let mut m = [[0.0; 6]; 6];
     put(&mut m, 0, 0, &w, 1.0);
     put(&mut m, 1, 0, &u, 1.0);
@@ -56,7 +59,10 @@ fn crm(v: &Sv) -> Sm {
 
 /// `crf(v) = −crm(v)ᵀ`: `v ×* f = crf(v) f`.
 fn crf(v: &Sv) -> Sm {
-    let (w, u) = (skew(Vec3([v[0], v[1], v[2]])), skew(Vec3([v[3], v[4], v[5]])));
+    let (w, u) = (
+        skew(Vec3([v[0], v[1], v[2]])),
+        skew(Vec3([v[3], v[4], v[5]])),
+    );
     let mut m = [[0.0; 6]; 6];
     put(&mut m, 0, 0, &w, 1.0);
     put(&mut m, 0, 1, &u, 1.0);
@@ -66,7 +72,10 @@ fn crf(v: &Sv) -> Sm {
 
 /// `(f ×̄*)`: the matrix of `m ↦ m ×* f` (skew-symmetric).
 fn bar(f: &Sv) -> Sm {
-    let (n, fl) = (skew(Vec3([f[0], f[1], f[2]])), skew(Vec3([f[3], f[4], f[5]])));
+    let (n, fl) = (
+        skew(Vec3([f[0], f[1], f[2]])),
+        skew(Vec3([f[3], f[4], f[5]])),
+    );
     let mut m = [[0.0; 6]; 6];
     put(&mut m, 0, 0, &n, -1.0);
     put(&mut m, 0, 1, &fl, -1.0);
@@ -138,14 +147,17 @@ pub(crate) fn coriolis_unchecked(robot: &Robot, q: &[f64], dq: &[f64]) -> Vec<f6
         for k in 0..6 {
             v[k] += s[k] * dq[i];
         }
-        let world = shift(poses[i + 1].pos, &rotate(&poses[i + 1].rot, &p.lift::<f64>()));
+        let world = shift(
+            poses[i + 1].pos,
+            &rotate(&poses[i + 1].rot, &p.lift::<f64>()),
+        );
         let mut inertia = [[0.0; 6]; 6];
         put(&mut inertia, 0, 0, &world.inertia_origin.0, 1.0);
         let h = skew(world.first_moment);
         put(&mut inertia, 0, 1, &h, 1.0);
         put(&mut inertia, 1, 0, &h, -1.0);
-        for k in 3..6 {
-            inertia[k][k] = world.mass;
+        for (k, row) in inertia.iter_mut().enumerate().skip(3) {
+            row[k] = world.mass;
         }
         let mut b = mul(&crf(&v), &inertia);
         let i_crm = mul(&inertia, &crm(&v));

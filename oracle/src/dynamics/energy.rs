@@ -47,7 +47,8 @@ pub fn kinetic_energy(robot: &Robot, q: &[f64], dq: &[f64]) -> Result<f64> {
         let p = &robot.inertial_parameters()[i];
         let h = Vec3(p.first_moment);
         let i_omega = crate::vec3::Mat3(p.inertia_origin) * omega;
-        kinetic += 0.5 * p.mass * v.norm_squared() + v.dot(omega.cross(h)) + 0.5 * omega.dot(i_omega);
+        kinetic +=
+            0.5 * p.mass * v.norm_squared() + v.dot(omega.cross(h)) + 0.5 * omega.dot(i_omega);
     }
     Ok(kinetic)
 }
@@ -87,5 +88,9 @@ pub fn potential_energy_gradient(robot: &Robot, q: &[f64]) -> Result<Vec<f64>> {
 pub fn energy(robot: &Robot, q: &[f64], dq: &[f64]) -> Result<Energy> {
     let kinetic = kinetic_energy(robot, q, dq)?;
     let potential = potential_energy(robot, q)?;
-    Ok(Energy { kinetic, potential, total: kinetic + potential })
+    Ok(Energy {
+        kinetic,
+        potential,
+        total: kinetic + potential,
+    })
 }

@@ -52,7 +52,11 @@ pub(crate) fn shift<T: Real>(p: Vec3<T>, c: &LinkInertia<T>) -> LinkInertia<T> {
             *x += d;
         }
     }
-    LinkInertia { mass: m, first_moment: h + p.scale(m), inertia_origin: Mat3(inertia) }
+    LinkInertia {
+        mass: m,
+        first_moment: h + p.scale(m),
+        inertia_origin: Mat3(inertia),
+    }
 }
 
 fn add<T: Real>(a: &LinkInertia<T>, b: &LinkInertia<T>) -> LinkInertia<T> {
@@ -68,7 +72,11 @@ fn add<T: Real>(a: &LinkInertia<T>, b: &LinkInertia<T>) -> LinkInertia<T> {
 pub(crate) fn crba_unchecked<T: Real>(robot: &Robot, q: &[T]) -> Vec<T> {
     let dh = robot.dh();
     let n = dh.len();
-    let frames: Vec<LinkFrame<T>> = dh.iter().zip(q).map(|(l, &qi)| LinkFrame::new(l, qi)).collect();
+    let frames: Vec<LinkFrame<T>> = dh
+        .iter()
+        .zip(q)
+        .map(|(l, &qi)| LinkFrame::new(l, qi))
+        .collect();
     let mut m = vec![T::from(0.0); n * n];
     let mut composite: Option<LinkInertia<T>> = None;
     for i in (0..n).rev() {

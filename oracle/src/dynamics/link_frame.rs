@@ -29,7 +29,14 @@ pub(crate) struct DhConstants {
 impl DhConstants {
     pub fn new(link: &DhLink) -> Self {
         let (sin_alpha, cos_alpha) = link.alpha.sin_cos();
-        DhConstants { joint: link.joint, a: link.a, d: link.d, theta: link.theta, sin_alpha, cos_alpha }
+        DhConstants {
+            joint: link.joint,
+            a: link.a,
+            d: link.d,
+            theta: link.theta,
+            sin_alpha,
+            cos_alpha,
+        }
     }
 }
 
@@ -59,7 +66,11 @@ impl<T: Real> LinkFrame<T> {
         let (sa, ca) = (c.sin_alpha, c.cos_alpha);
         let (sa_t, ca_t) = (T::from(sa), T::from(ca));
         LinkFrame {
-            rot: Mat3([[ct, -(st * ca), st * sa], [st, ct * ca, -(ct * sa)], [T::from(0.0), sa_t, ca_t]]),
+            rot: Mat3([
+                [ct, -(st * ca), st * sa],
+                [st, ct * ca, -(ct * sa)],
+                [T::from(0.0), sa_t, ca_t],
+            ]),
             r: Vec3([T::from(c.a), d * sa, d * ca]),
             axis: Vec3([T::from(0.0), sa_t, ca_t]),
         }
@@ -73,7 +84,10 @@ mod tests {
 
     #[test]
     fn link_frame_matches_the_dh_transform() {
-        for link in [DhLink::revolute(0.7, 0.3, -0.2, 0.4), DhLink::prismatic(-1.1, 0.5, 0.25, 0.9)] {
+        for link in [
+            DhLink::revolute(0.7, 0.3, -0.2, 0.4),
+            DhLink::prismatic(-1.1, 0.5, 0.25, 0.9),
+        ] {
             let q = 0.37;
             let frame = LinkFrame::new(&DhConstants::new(&link), q);
             let pose = dh_transform(&link, q);

@@ -84,7 +84,10 @@ impl Wrench {
     pub fn from_slice(w: &[f64]) -> Result<Wrench> {
         ensure_len("wrench (f, μ)", 6, w.len())?;
         ensure_finite("wrench", w)?;
-        Ok(Wrench { force: [w[0], w[1], w[2]], moment: [w[3], w[4], w[5]] })
+        Ok(Wrench {
+            force: [w[0], w[1], w[2]],
+            moment: [w[3], w[4], w[5]],
+        })
     }
 }
 
@@ -130,7 +133,12 @@ pub(crate) fn forward_recursion<T: Real>(
             if track_base_rot {
                 base_rot = base_rot * rot;
             }
-            out.push(LinkMotion { frame, omega, domega, acc });
+            out.push(LinkMotion {
+                frame,
+                omega,
+                domega,
+                acc,
+            });
             continue;
         }
         let omega_prev = rot.tr_mul(omega);
@@ -154,7 +162,12 @@ pub(crate) fn forward_recursion<T: Real>(
         if track_base_rot {
             base_rot = base_rot * rot;
         }
-        out.push(LinkMotion { frame, omega, domega, acc });
+        out.push(LinkMotion {
+            frame,
+            omega,
+            domega,
+            acc,
+        });
     }
     base_rot
 }
@@ -218,7 +231,15 @@ pub(crate) fn rnea_unchecked<T: Real>(
 ) -> Vec<T> {
     let n = robot.dof();
     let mut motion = Vec::with_capacity(n);
-    let base_rot = forward_recursion(robot.dh(), q, dq, ddq, gravity, wrench.is_some(), &mut motion);
+    let base_rot = forward_recursion(
+        robot.dh(),
+        q,
+        dq,
+        ddq,
+        gravity,
+        wrench.is_some(),
+        &mut motion,
+    );
     let tip = match wrench {
         None => (Vec3::zero(), Vec3::zero()),
         Some(w) => (
@@ -228,7 +249,14 @@ pub(crate) fn rnea_unchecked<T: Real>(
     };
     let mut tau = vec![T::from(0.0); n];
     let at_rest = dq.is_none() && ddq.is_none();
-    backward_recursion(robot.dh(), robot.inertial_parameters(), &motion, tip, at_rest, &mut tau);
+    backward_recursion(
+        robot.dh(),
+        robot.inertial_parameters(),
+        &motion,
+        tip,
+        at_rest,
+        &mut tau,
+    );
     tau
 }
 
@@ -247,7 +275,14 @@ pub fn rnea<T: Real>(
     ensure_len("q", n, q.len())?;
     ensure_len("q̇", n, dq.len())?;
     ensure_len("q̈", n, ddq.len())?;
-    Ok(rnea_unchecked(robot, q, Some(dq), Some(ddq), gravity.vector(robot), wrench))
+    Ok(rnea_unchecked(
+        robot,
+        q,
+        Some(dq),
+        Some(ddq),
+        gravity.vector(robot),
+        wrench,
+    ))
 }
 
 /// Validated `f64` inverse dynamics `τ = M(q) q̈ + c(q, q̇) + g(q) + Jᵀ(q) F_e` (the

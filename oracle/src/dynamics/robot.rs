@@ -55,19 +55,33 @@ impl Robot {
         let mut warnings = Vec::new();
         for (i, body) in bodies.iter().enumerate() {
             let link_warnings = body.validate_lenient().map_err(|e| match e {
-                OracleError::Physical { why, .. } => {
-                    OracleError::Physical { what: format!("body of link {}", i + 1), why }
-                }
-                OracleError::NonFinite { what, value } => {
-                    OracleError::NonFinite { what: format!("{what} of link {}", i + 1), value }
-                }
+                OracleError::Physical { why, .. } => OracleError::Physical {
+                    what: format!("body of link {}", i + 1),
+                    why,
+                },
+                OracleError::NonFinite { what, value } => OracleError::NonFinite {
+                    what: format!("{what} of link {}", i + 1),
+                    value,
+                },
                 other => other,
             })?;
-            warnings.extend(link_warnings.into_iter().map(|w| Warning { link: Some(i + 1), ..w }));
+            warnings.extend(link_warnings.into_iter().map(|w| Warning {
+                link: Some(i + 1),
+                ..w
+            }));
         }
         let parameters = bodies.iter().map(RigidBody::inertial_parameters).collect();
         let dh = dh_constants(&chain);
-        Ok((Robot { chain, bodies, gravity, parameters, dh }, warnings))
+        Ok((
+            Robot {
+                chain,
+                bodies,
+                gravity,
+                parameters,
+                dh,
+            },
+            warnings,
+        ))
     }
 
     pub fn chain(&self) -> &Chain {
@@ -107,6 +121,10 @@ impl TryFrom<RobotData> for Robot {
 
 impl From<Robot> for RobotData {
     fn from(r: Robot) -> RobotData {
-        RobotData { chain: r.chain, bodies: r.bodies, gravity: r.gravity }
+        RobotData {
+            chain: r.chain,
+            bodies: r.bodies,
+            gravity: r.gravity,
+        }
     }
 }

@@ -20,15 +20,22 @@ pub fn forward_dynamics(robot: &Robot, q: &[f64], dq: &[f64], tau: &[f64]) -> Re
     forward_dynamics_unchecked(robot, q, dq, tau)
 }
 
-fn forward_dynamics_unchecked(robot: &Robot, q: &[f64], dq: &[f64], tau: &[f64]) -> Result<Vec<f64>> {
+fn forward_dynamics_unchecked(
+    robot: &Robot,
+    q: &[f64],
+    dq: &[f64],
+    tau: &[f64],
+) -> Result<Vec<f64>> {
     let n = robot.dof();
     let bias = rnea_unchecked(robot, q, Some(dq), None, robot.gravity(), None);
     let m = crba_unchecked(robot, q);
     let inertia = Mat::from_fn(n, n, |i, j| m[i * n + j]);
-    let llt = inertia.llt(Side::Lower).map_err(|e| OracleError::Physical {
-        what: "inertia matrix M(q)".into(),
-        why: format!("not positive definite (Cholesky: {e:?}) at q = {q:?}"),
-    })?;
+    let llt = inertia
+        .llt(Side::Lower)
+        .map_err(|e| OracleError::Physical {
+            what: "inertia matrix M(q)".into(),
+            why: format!("not positive definite (Cholesky: {e:?}) at q = {q:?}"),
+        })?;
     let mut rhs = Mat::from_fn(n, 1, |i, _| tau[i] - bias[i]);
     llt.solve_in_place(rhs.as_mut());
     Ok((0..n).map(|i| rhs[(i, 0)]).collect())
@@ -60,7 +67,10 @@ where
     chain.check_joints("q̇0", dq0)?;
     ensure_finite("time step", &[dt])?;
     if dt <= 0.0 {
-        return Err(OracleError::Physical { what: "time step".into(), why: format!("dt = {dt} is not positive") });
+        return Err(OracleError::Physical {
+            what: "time step".into(),
+            why: format!("dt = {dt} is not positive"),
+        });
     }
     let n = robot.dof();
     let accel = |t: f64, q: &[f64], dq: &[f64]| -> Result<Vec<f64>> {
@@ -69,8 +79,14 @@ where
         ensure_finite("torque(t, q, q̇)", &tau)?;
         forward_dynamics_unchecked(robot, q, dq, &tau)
     };
-    let axpy = |x: &[f64], a: f64, y: &[f64]| -> Vec<f64> { x.iter().zip(y).map(|(x, y)| x + a * y).collect() };
-    let mut traj = Trajectory { time: vec![0.0], q: vec![q0.to_vec()], dq: vec![dq0.to_vec()] };
+    let axpy = |x: &[f64], a: f64, y: &[f64]| -> Vec<f64> {
+        x.iter().zip(y).map(|(x, y)| x + a * y).collect()
+    };
+    let mut traj = Trajectory {
+        time: vec![0.0],
+        q: vec![q0.to_vec()],
+        dq: vec![dq0.to_vec()],
+    };
     let (mut q, mut dq) = (q0.to_vec(), dq0.to_vec());
     for k in 0..steps {
         let t = k as f64 * dt;

@@ -45,9 +45,21 @@ pub fn rotation(u: [f64; 3], angle: f64) -> [[f64; 3]; 3] {
 /// A homogeneous box of random size, mass and orientation: physically consistent.
 pub fn random_body(rng: &mut Rng) -> RigidBody {
     let m = rng.uniform(0.5, 5.0);
-    let (a, b, c) = (rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5));
-    let d = [m / 12.0 * (b * b + c * c), m / 12.0 * (a * a + c * c), m / 12.0 * (a * a + b * b)];
-    let axis = [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0) + 2.0];
+    let (a, b, c) = (
+        rng.uniform(0.05, 0.5),
+        rng.uniform(0.05, 0.5),
+        rng.uniform(0.05, 0.5),
+    );
+    let d = [
+        m / 12.0 * (b * b + c * c),
+        m / 12.0 * (a * a + c * c),
+        m / 12.0 * (a * a + b * b),
+    ];
+    let axis = [
+        rng.uniform(-1.0, 1.0),
+        rng.uniform(-1.0, 1.0),
+        rng.uniform(-1.0, 1.0) + 2.0,
+    ];
     let r = rotation(axis, rng.uniform(-PI, PI));
     let mut inertia = [[0.0; 3]; 3];
     for i in 0..3 {
@@ -61,7 +73,15 @@ pub fn random_body(rng: &mut Rng) -> RigidBody {
             inertia[i][j] = inertia[j][i];
         }
     }
-    RigidBody { mass: m, com: [rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)], inertia }
+    RigidBody {
+        mass: m,
+        com: [
+            rng.uniform(-0.3, 0.3),
+            rng.uniform(-0.3, 0.3),
+            rng.uniform(-0.3, 0.3),
+        ],
+        inertia,
+    }
 }
 
 /// A random chain of `n` links: each prismatic with probability 0.3 when `mixed`, else
@@ -69,8 +89,12 @@ pub fn random_body(rng: &mut Rng) -> RigidBody {
 pub fn random_robot(rng: &mut Rng, n: usize, mixed: bool) -> Robot {
     let links = (0..n)
         .map(|_| {
-            let (alpha, a, d, theta) =
-                (rng.uniform(-PI, PI), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-PI, PI));
+            let (alpha, a, d, theta) = (
+                rng.uniform(-PI, PI),
+                rng.uniform(-0.5, 0.5),
+                rng.uniform(-0.5, 0.5),
+                rng.uniform(-PI, PI),
+            );
             if mixed && rng.uniform(0.0, 1.0) < 0.3 {
                 DhLink::prismatic(alpha, a, d, theta)
             } else {
@@ -85,7 +109,10 @@ pub fn random_robot(rng: &mut Rng, n: usize, mixed: bool) -> Robot {
 /// The random robots of the property tests: sizes 1, 2, 3, 5, 6, 7, mixed R/P, plus a 6R.
 pub fn robots() -> Vec<Robot> {
     let mut rng = Rng(20240424);
-    let mut out: Vec<Robot> = [1, 2, 3, 5, 6, 7].iter().map(|&n| random_robot(&mut rng, n, true)).collect();
+    let mut out: Vec<Robot> = [1, 2, 3, 5, 6, 7]
+        .iter()
+        .map(|&n| random_robot(&mut rng, n, true))
+        .collect();
     out.push(random_robot(&mut rng, 6, false));
     out
 }
@@ -113,22 +140,33 @@ impl Ex2 {
             m2: 2.0,
             rc1: [0.1, 0.05, -0.2],
             rc2x: -0.3,
-            ic1: [[0.05, 0.004, -0.003], [0.004, 0.06, 0.002], [-0.003, 0.002, 0.07]],
+            ic1: [
+                [0.05, 0.004, -0.003],
+                [0.004, 0.06, 0.002],
+                [-0.003, 0.002, 0.07],
+            ],
             ic2: [0.02, 0.05, 0.06],
             g0: 9.81,
         }
     }
     /// DH table of the exam: (α, a, d, θ) = (−π/2, 0, l1, q1), (0, l2, 0, q2).
     pub fn chain(&self) -> Chain {
-        Chain::new(vec![DhLink::revolute(-PI / 2.0, 0.0, self.l1, 0.0), DhLink::revolute(0.0, self.l2, 0.0, 0.0)])
-            .unwrap()
+        Chain::new(vec![
+            DhLink::revolute(-PI / 2.0, 0.0, self.l1, 0.0),
+            DhLink::revolute(0.0, self.l2, 0.0, 0.0),
+        ])
+        .unwrap()
     }
     /// Gravity along −x0 (`gv0 = [−g0 0 0]'` of the MATLAB code).
     pub fn gravity(&self) -> [f64; 3] {
         [-self.g0, 0.0, 0.0]
     }
     pub fn robot(&self) -> Robot {
-        let b1 = RigidBody { mass: self.m1, com: self.rc1, inertia: self.ic1 };
+        let b1 = RigidBody {
+            mass: self.m1,
+            com: self.rc1,
+            inertia: self.ic1,
+        };
         let [ixx, iyy, izz] = self.ic2;
         let b2 = RigidBody::with_diagonal_inertia(self.m2, [self.rc2x, 0.0, 0.0], ixx, iyy, izz);
         Robot::new(self.chain(), vec![b1, b2], self.gravity()).unwrap()
@@ -150,7 +188,10 @@ impl Ex2 {
 
 pub fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 pub fn mat_max_abs(m: &Mat<f64>) -> f64 {
@@ -164,14 +205,22 @@ pub fn mat_max_abs(m: &Mat<f64>) -> f64 {
 }
 
 pub fn mat_vec(m: &Mat<f64>, v: &[f64]) -> Vec<f64> {
-    (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)] * v[j]).sum()).collect()
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)] * v[j]).sum())
+        .collect()
 }
 
 pub fn mat_tr_vec(m: &Mat<f64>, v: &[f64]) -> Vec<f64> {
-    (0..m.ncols()).map(|j| (0..m.nrows()).map(|i| m[(i, j)] * v[i]).sum()).collect()
+    (0..m.ncols())
+        .map(|j| (0..m.nrows()).map(|i| m[(i, j)] * v[i]).sum())
+        .collect()
 }
 
 /// A random state (q, q̇, q̈) of an n-joint robot.
 pub fn random_state(rng: &mut Rng, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    (rng.vector(n, -PI, PI), rng.vector(n, -2.0, 2.0), rng.vector(n, -2.0, 2.0))
+    (
+        rng.vector(n, -PI, PI),
+        rng.vector(n, -2.0, 2.0),
+        rng.vector(n, -2.0, 2.0),
+    )
 }
