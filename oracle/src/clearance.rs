@@ -100,7 +100,7 @@ fn closest_on_segment(a: Vec3<f64>, b: Vec3<f64>, c: Vec3<f64>) -> (f64, Vec3<f6
 
 /// The skeleton pieces of link `i` (1-based): `(start, end)` in base coordinates and in
 /// frame-`i` coordinates.
-fn pieces(chain: &Chain, frames: &[Pose<f64>], i: usize) -> Vec<([Vec3<f64>; 2], [Vec3<f64>; 2])> {
+fn pieces(frames: &[Pose<f64>], i: usize) -> Vec<([Vec3<f64>; 2], [Vec3<f64>; 2])> {
     let (prev, this) = (frames[i - 1], frames[i]);
     let knee = prev.pos + prev.z().scale(this.pos.dot(prev.z()) - prev.pos.dot(prev.z()));
     let to_local = |p: Vec3<f64>| this.rot.tr_mul(p - this.pos);
@@ -147,7 +147,7 @@ pub fn clearance(chain: &Chain, q: &[f64], obstacle: &Obstacle) -> Result<Cleara
     let mut candidates = Vec::new();
     for i in 1..=chain.dof() {
         let mut best: Option<PieceClosest> = None;
-        for (k, (world, local)) in pieces(chain, &frames, i).into_iter().enumerate() {
+        for (k, (world, local)) in pieces(&frames, i).into_iter().enumerate() {
             let (t, position) = closest_on_segment(world[0], world[1], c);
             let point = if k == 0 && t == 0.0 {
                 LinkPoint { link: i - 1, local: Vec3::zero() }

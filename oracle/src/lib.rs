@@ -14,6 +14,7 @@ pub mod kinematics;
 pub mod redundancy;
 pub mod regressor;
 pub mod scalar;
+pub mod spec;
 pub mod vec3;
 
 pub use error::{OracleError, Result};

@@ -2,6 +2,7 @@
 
 pub mod answers;
 pub mod ex1;
+pub mod ex2;
 pub mod fixture;
 
 pub use answers::{Answers, Value};

@@ -1,0 +1,79 @@
+//! The user-facing description of a robot (fixtures and the `eval` JSON):
+//!
+//! ```text
+//! {"gravity": [gx, gy, gz],
+//!  "links": [{"type": "R" | "P", "alpha": .., "a": .., "d": .., "theta": ..,
+//!             "mass": .., "com": [x, y, z], "inertia": [[..], [..], [..]]}, ...]}
+//! ```
+//!
+//! `theta` is the offset of a revolute joint (its value for a prismatic one), `d` the
+//! offset of a prismatic joint; angles may be numbers (rad) or strings such as `"pi/2"`.
+//! `com` is the centre of mass in the link's DH frame, `inertia` the inertia about the
+//! centre of mass in that frame's axes. `lenient = true` accepts published but physically
+//! inconsistent sets, reporting the inconsistencies as warnings.
+
+use crate::chain::{Chain, DhLink, Joint};
+use crate::dynamics::{RigidBody, Robot, Warning};
+use crate::error::{OracleError, Result};
+use crate::exam::fixture::Angle;
+use serde::Deserialize;
+
+/// One link: DH row and inertial data.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkSpec {
+    #[serde(rename = "type")]
+    pub joint: Joint,
+    pub alpha: Angle,
+    pub a: f64,
+    #[serde(default)]
+    pub d: f64,
+    #[serde(default = "zero_angle")]
+    pub theta: Angle,
+    pub mass: f64,
+    pub com: [f64; 3],
+    pub inertia: [[f64; 3]; 3],
+}
+
+fn zero_angle() -> Angle {
+    Angle(0.0)
+}
+
+/// A robot as written by a user.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    pub gravity: [f64; 3],
+    pub links: Vec<LinkSpec>,
+    /// Accept physically inconsistent inertias with warnings instead of an error.
+    #[serde(default)]
+    pub lenient: bool,
+}
+
+impl RobotSpec {
+    /// The DH chain alone.
+    pub fn chain(&self) -> Result<Chain> {
+        Chain::new(self.links.iter().map(|l| DhLink { joint: l.joint, alpha: l.alpha.0, a: l.a, d: l.d, theta: l.theta.0 }).collect())
+    }
+
+    /// The robot, with the tolerated inconsistencies when `lenient` (strict otherwise).
+    pub fn robot(&self) -> Result<(Robot, Vec<Warning>)> {
+        let chain = self.chain()?;
+        let bodies = self.links.iter().map(|l| RigidBody { mass: l.mass, com: l.com, inertia: l.inertia }).collect();
+        if self.lenient {
+            Robot::new_lenient(chain, bodies, self.gravity)
+        } else {
+            Robot::new(chain, bodies, self.gravity).map(|r| (r, Vec::new()))
+        }
+    }
+
+    /// Reads a TOML robot file.
+    pub fn read(path: &std::path::Path) -> Result<Self> {
+        crate::exam::fixture::read_toml(path)
+    }
+
+    /// Parses a JSON robot.
+    pub fn from_json(what: &str, value: serde_json::Value) -> Result<Self> {
+        serde_json::from_value(value).map_err(|e| OracleError::Parse { what: what.into(), why: e.to_string() })
+    }
+}
