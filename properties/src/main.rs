@@ -6,7 +6,7 @@
 //! ```
 
 use clap::{Parser, Subcommand, ValueEnum};
-use oracle::exam::ex1;
+use oracle::exam::{ex1, ex2};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -34,6 +34,36 @@ enum Command {
 #[derive(Clone, Copy, ValueEnum)]
 enum Exercise {
     Ex1,
+    Ex2,
+}
+
+fn read(path: &std::path::Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+}
+
+/// Solves an exercise from its fixture: a title and the named answers.
+fn solve(exercise: Exercise, fixture: Option<PathBuf>) -> Result<(String, oracle::exam::Answers), String> {
+    let name = fixture.as_ref().map(|p| p.display().to_string());
+    match exercise {
+        Exercise::Ex1 => {
+            let f = match &fixture {
+                Some(path) => ex1::Ex1Fixture::from_toml(name.as_deref().unwrap_or_default(), &read(path)?),
+                None => ex1::Ex1Fixture::exam(),
+            }
+            .map_err(|e| e.to_string())?;
+            let solution = ex1::solve(&f).map_err(|e| format!("exercise 1 has no solution for this fixture: {e}"))?;
+            Ok((format!("Exercise 1 — Projected Gradient and Task Priority for a planar {}R arm", f.robot.link_lengths.len()), solution.answers()))
+        }
+        Exercise::Ex2 => {
+            let f = match &fixture {
+                Some(path) => ex2::Ex2Fixture::from_toml(name.as_deref().unwrap_or_default(), &read(path)?),
+                None => ex2::Ex2Fixture::exam(),
+            }
+            .map_err(|e| e.to_string())?;
+            let solution = ex2::solve(&f).map_err(|e| format!("exercise 2 has no solution for this fixture: {e}"))?;
+            Ok(("Exercise 2 — dynamic model and analysis of the 2R spatial robot".to_string(), solution.answers()))
+        }
+    }
 }
 
 fn run(cli: Cli) -> Result<String, String> {
@@ -42,25 +72,8 @@ fn run(cli: Cli) -> Result<String, String> {
         None => (Exercise::Ex1, None, false),
         Some(Command::Exam { exercise, fixture, json }) => (exercise, fixture, json),
     };
-    match exercise {
-        Exercise::Ex1 => {
-            let f = match fixture {
-                Some(path) => {
-                    let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-                    ex1::Ex1Fixture::from_toml(&path.display().to_string(), &text)
-                }
-                None => ex1::Ex1Fixture::exam(),
-            }
-            .map_err(|e| e.to_string())?;
-            let solution = ex1::solve(&f).map_err(|e| format!("exercise 1 has no solution for this fixture: {e}"))?;
-            let answers = solution.answers();
-            Ok(if json {
-                serde_json::to_string_pretty(&answers.to_json()).expect("answers serialise")
-            } else {
-                format!("Exercise 1 — Projected Gradient and Task Priority for a planar {}R arm\n\n{}", f.robot.link_lengths.len(), answers.to_text())
-            })
-        }
-    }
+    let (title, answers) = solve(exercise, fixture)?;
+    Ok(if json { serde_json::to_string_pretty(&answers.to_json()).expect("answers serialise") } else { format!("{title}\n\n{}", answers.to_text()) })
 }
 
 fn main() -> ExitCode {

@@ -2,8 +2,10 @@
 //! can run against it. Every method has a default meaning "not implemented" (a value, not
 //! a panic), so a partial submission compiles and earns partial credit.
 
+pub mod dynamics;
 pub mod redundancy;
 
+pub use dynamics::Dynamics;
 pub use redundancy::{ClearanceAnswer, Redundancy};
 
 /// Why a submission gave no answer.

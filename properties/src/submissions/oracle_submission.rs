@@ -4,6 +4,7 @@ use crate::contract::{Answer, ClearanceAnswer, Redundancy};
 use faer::{Col, Mat, MatRef};
 use oracle::chain::Chain;
 use oracle::clearance::{clearance, Obstacle};
+use oracle::dynamics::{self, Gravity, Robot, Wrench};
 use oracle::redundancy::{self, RankPolicy};
 
 /// The reference implementation as a submission.
@@ -23,5 +24,32 @@ impl Redundancy for Oracle {
     fn clearance(&self, chain: &Chain, q: &[f64], obstacle: &Obstacle) -> Answer<ClearanceAnswer> {
         let c = clearance(chain, q, obstacle)?;
         Ok(ClearanceAnswer { clearance: c.clearance, closest_point: c.closest.position.0, gradient: c.gradient(chain, q)? })
+    }
+}
+
+impl crate::contract::Dynamics for Oracle {
+    fn inverse_dynamics(&self, robot: &Robot, q: &[f64], dq: &[f64], ddq: &[f64], gravity: bool, wrench: Option<[f64; 6]>) -> Answer<Vec<f64>> {
+        let w = wrench.map(|w| Wrench::from_slice(&w)).transpose()?;
+        let g = if gravity { Gravity::On } else { Gravity::Off };
+        Ok(dynamics::inverse_dynamics(robot, q, dq, ddq, g, w.as_ref())?)
+    }
+    fn inertia_matrix(&self, robot: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
+        Ok(dynamics::inertia_matrix(robot, q)?)
+    }
+    fn velocity_terms(&self, robot: &Robot, q: &[f64], dq: &[f64]) -> Answer<Vec<f64>> {
+        Ok(dynamics::velocity_terms(robot, q, dq)?)
+    }
+    fn gravity_terms(&self, robot: &Robot, q: &[f64]) -> Answer<Vec<f64>> {
+        Ok(dynamics::gravity_terms(robot, q)?)
+    }
+    fn factorization(&self, robot: &Robot, q: &[f64], dq: &[f64]) -> Answer<Mat<f64>> {
+        Ok(dynamics::coriolis_matrix(robot, q, dq)?)
+    }
+    fn jacobian(&self, robot: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
+        Ok(oracle::kinematics::jacobian(robot.chain(), q)?)
+    }
+    fn energy(&self, robot: &Robot, q: &[f64], dq: &[f64]) -> Answer<(f64, f64)> {
+        let e = dynamics::energy(robot, q, dq)?;
+        Ok((e.kinetic, e.potential))
     }
 }
