@@ -6,7 +6,7 @@
 //! ```
 
 use clap::{Parser, Subcommand, ValueEnum};
-use oracle::exam::{ex1, ex2};
+use oracle::exam::{ex1, ex2, ex3, ex4};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -35,6 +35,8 @@ enum Command {
 enum Exercise {
     Ex1,
     Ex2,
+    Ex3,
+    Ex4,
 }
 
 fn read(path: &std::path::Path) -> Result<String, String> {
@@ -62,6 +64,24 @@ fn solve(exercise: Exercise, fixture: Option<PathBuf>) -> Result<(String, oracle
             .map_err(|e| e.to_string())?;
             let solution = ex2::solve(&f).map_err(|e| format!("exercise 2 has no solution for this fixture: {e}"))?;
             Ok(("Exercise 2 — dynamic model and analysis of the 2R spatial robot".to_string(), solution.answers()))
+        }
+        Exercise::Ex3 => {
+            let f = match &fixture {
+                Some(path) => ex3::Ex3Fixture::read(path),
+                None => ex3::Ex3Fixture::exam(),
+            }
+            .map_err(|e| e.to_string())?;
+            let solution = ex3::solve(&f).map_err(|e| format!("exercise 3 has no solution for this fixture: {e}"))?;
+            Ok(("Exercise 3 — NE₀(q, 0, 0) in free space and with an end-effector wrench".to_string(), solution.answers()))
+        }
+        Exercise::Ex4 => {
+            let f = match &fixture {
+                Some(path) => ex4::Ex4Fixture::read(path),
+                None => ex4::Ex4Fixture::exam(),
+            }
+            .map_err(|e| e.to_string())?;
+            let solution = ex4::solve(&f).map_err(|e| format!("exercise 4 has no solution for this fixture: {e}"))?;
+            Ok(("Exercise 4 — torques that decrease the total energy fastest".to_string(), solution.answers()))
         }
     }
 }

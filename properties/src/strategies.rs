@@ -19,6 +19,8 @@ use oracle::vec3::Vec3;
 use proptest::prelude::*;
 use std::ops::RangeInclusive;
 
+pub mod exam;
+
 /// Bound on the condition number of task Jacobians.
 pub const KAPPA_MAX: f64 = 30.0;
 /// Smallest non-zero singular value of `J₂ P₁`, relative to `‖J₂‖_F`.

@@ -5,55 +5,18 @@ mod common;
 
 use common::{snapshot_settings, SNAPSHOT_DIGITS};
 use oracle::dynamics::{self, Gravity};
-use oracle::exam::ex2::closed_form::{self as cf, Ex2Parameters, Family};
+use oracle::exam::ex2::closed_form::{self as cf, Family};
 use oracle::exam::ex2::{equilibria, robot, solve, Ex2Fixture};
 use oracle::kinematics::jacobian;
 use proptest::prelude::*;
 use properties::config;
+use properties::strategies::exam::{ex2_parameters as parameters, scaled};
 use std::f64::consts::PI;
 
 fn close(what: &str, got: f64, expected: f64) -> Result<(), TestCaseError> {
     let tol = 1e-9 * (1.0 + expected.abs());
     prop_assert!((got - expected).abs() <= tol, "{what}: general machinery {got:.12}, closed form {expected:.12}");
     Ok(())
-}
-
-fn scaled(r: std::ops::RangeInclusive<i32>, unit: f64) -> impl Strategy<Value = f64> + Clone {
-    r.prop_map(move |k| k as f64 * unit)
-}
-
-/// Physically valid random parameters: lengths in [0.1, 1] m, masses in [0.5, 5] kg, COMs in
-/// [−0.5, 0.5] m with `r_c1x, r_c1z, a₄, a₆ ≠ 0` (the exam's "generically non-zero"), link 1
-/// inertia `R diag(I) Rᵀ` of a box (triangle inequality strict), link 2 diagonal of a box.
-fn parameters() -> impl Strategy<Value = Ex2Parameters> {
-    let nonzero = || prop_oneof![scaled(1..=5, 0.1), scaled(-5..=-1, 0.1)];
-    let side = || scaled(1..=10, 0.05);
-    (
-        (scaled(1..=10, 0.1), scaled(1..=10, 0.1), scaled(5..=50, 0.1), scaled(5..=50, 0.1)),
-        (nonzero(), scaled(-5..=5, 0.1), nonzero(), scaled(-10..=-1, 0.1)),
-        ((side(), side(), side()), (scaled(-180..=180, 1.0), scaled(-90..=90, 1.0), scaled(-180..=180, 1.0))),
-        (side(), side(), side()),
-    )
-        .prop_map(|((l1, l2, m1, m2), (rx, ry, rz, rc2x), ((a, b, c), (y, p, r)), (u, v, w))| {
-            let box_inertia = |m: f64, a: f64, b: f64, c: f64| [m * (b * b + c * c) / 12.0, m * (a * a + c * c) / 12.0, m * (a * a + b * b) / 12.0];
-            let d = box_inertia(m1, a, b, c);
-            let (cy, sy, cp, sp, cr, sr) = (y.to_radians().cos(), y.to_radians().sin(), p.to_radians().cos(), p.to_radians().sin(), r.to_radians().cos(), r.to_radians().sin());
-            let rot = [[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr], [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr], [-sp, cp * sr, cp * cr]];
-            let mut ic1 = [[0.0; 3]; 3];
-            for i in 0..3 {
-                for j in 0..3 {
-                    ic1[i][j] = (0..3).map(|k| rot[i][k] * d[k] * rot[j][k]).sum();
-                }
-            }
-            for i in 0..3 {
-                for j in 0..i {
-                    ic1[i][j] = ic1[j][i];
-                }
-            }
-            // a₄ = −m₂(l₂ + r_c2x) ≠ 0: keep the COM off the joint-2 axis.
-            let rc2x = if (l2 + rc2x).abs() < 0.05 { rc2x - 0.1 } else { rc2x };
-            Ex2Parameters { l1, l2, g0: 9.81, m1, m2, rc1: [rx, ry, rz], rc2x, ic1, ic2: box_inertia(m2, u, v, w) }
-        })
 }
 
 fn state() -> impl Strategy<Value = [[f64; 2]; 3]> {

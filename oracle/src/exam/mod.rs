@@ -3,6 +3,8 @@
 pub mod answers;
 pub mod ex1;
 pub mod ex2;
+pub mod ex3;
+pub mod ex4;
 pub mod fixture;
 
 pub use answers::{Answers, Value};

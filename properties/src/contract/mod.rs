@@ -3,9 +3,11 @@
 //! a panic), so a partial submission compiles and earns partial credit.
 
 pub mod dynamics;
+pub mod energy;
 pub mod redundancy;
 
 pub use dynamics::Dynamics;
+pub use energy::EnergyDecrease;
 pub use redundancy::{ClearanceAnswer, Redundancy};
 
 /// Why a submission gave no answer.

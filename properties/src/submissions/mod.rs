@@ -1,6 +1,7 @@
 //! Bundled submissions: the oracle itself (must pass everything) and mutants (each a
 //! realistic mistake that some theorem must reject).
 
+pub mod energy_mutants;
 pub mod mutants;
 pub mod oracle_submission;
 

@@ -53,3 +53,12 @@ impl crate::contract::Dynamics for Oracle {
         Ok((e.kinetic, e.potential))
     }
 }
+
+impl crate::contract::EnergyDecrease for Oracle {
+    fn fastest_energy_decrease(&self, _robot: &Robot, _q: &[f64], dq: &[f64], bounds: &[f64]) -> Answer<Vec<f64>> {
+        Ok(oracle::exam::ex4::fastest_energy_decrease(dq, bounds)?)
+    }
+    fn energy_decrease_at_rest(&self, robot: &Robot, q: &[f64], bounds: &[f64]) -> Answer<Vec<f64>> {
+        Ok(oracle::exam::ex4::energy_decrease_at_rest(robot, q, bounds)?)
+    }
+}

@@ -1,0 +1,268 @@
+//! Exercise 4: the torque that decreases the total energy `E = T + U` fastest under the
+//! bounds `|τ_i| ≤ T_i = margin · max_q |g_i(q)|`, on the robot of Exercise 2.
+//!
+//! - Moving (`q̇ ≠ 0`): `Ė = q̇ᵀτ` is minimised by `τ_j = −T_j sign q̇_j` (and `τ_j = 0` for
+//!   joints at rest), giving `Ė = −Σ T_j |q̇_j|`.
+//! - At rest: `Ė = 0` for every `τ`; `Ë = q̈ᵀτ = τᵀM⁻¹τ − gᵀM⁻¹τ` is minimised by
+//!   `τ = g/2`, giving `Ë = −¼ gᵀM⁻¹g`, with `T̈ = ¼ gᵀM⁻¹g` and `Ü = −½ gᵀM⁻¹g`.
+//!
+//! Here every quantity comes from the general machinery: `max_q |g_i|` by a multi-start
+//! ascent on the DH gravity terms, `q̈` by forward dynamics, `Ë = q̈ᵀτ`.
+
+use super::answers::Answers;
+use super::ex2::{self, closed_form::Ex2Parameters};
+use super::fixture::{parse_toml, Angle};
+use crate::dynamics::{self, Gravity, Robot};
+use crate::error::{ensure_finite, ensure_len, OracleError, Result};
+use faer::Col;
+use serde::Deserialize;
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Ex4File {
+    robot: PathBuf,
+    margin: f64,
+    moving: MovingState,
+    rest: RestState,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MovingState {
+    pub q: Vec<Angle>,
+    pub dq: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RestState {
+    pub q: Vec<Angle>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+struct ParametersOnly {
+    parameters: Ex2Parameters,
+}
+
+/// The data of Exercise 4.
+#[derive(Clone, Debug)]
+pub struct Ex4Fixture {
+    pub parameters: Ex2Parameters,
+    pub margin: f64,
+    pub moving_q: Vec<f64>,
+    pub moving_dq: Vec<f64>,
+    pub rest_q: Vec<f64>,
+}
+
+impl Ex4Fixture {
+    /// Reads a fixture; `robot` names an Exercise-2 fixture (its `[parameters]`), relative
+    /// to this file's folder.
+    pub fn read(path: &Path) -> Result<Self> {
+        let what = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| OracleError::Parse { what: what.clone(), why: e.to_string() })?;
+        let file: Ex4File = parse_toml(&what, &text)?;
+        let robot_path = path.parent().unwrap_or(Path::new(".")).join(&file.robot);
+        let robot_text = std::fs::read_to_string(&robot_path).map_err(|e| OracleError::Parse { what: robot_path.display().to_string(), why: e.to_string() })?;
+        let params: ParametersOnly = parse_toml(&robot_path.display().to_string(), &robot_text)?;
+        let f = Ex4Fixture {
+            parameters: params.parameters,
+            margin: file.margin,
+            moving_q: file.moving.q.iter().map(|a| a.0).collect(),
+            moving_dq: file.moving.dq,
+            rest_q: file.rest.q.iter().map(|a| a.0).collect(),
+        };
+        f.validate()?;
+        Ok(f)
+    }
+
+    pub fn exam() -> Result<Self> {
+        Self::read(&super::fixture::fixtures_dir().join("ex4.toml"))
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        ex2::robot(&self.parameters)?;
+        ensure_finite("margin", &[self.margin])?;
+        if self.margin < 1.0 {
+            return Err(OracleError::Physical { what: "margin".into(), why: format!("the bounds must sustain the robot's weight: margin ≥ 1, got {}", self.margin) });
+        }
+        ensure_len("moving.q", 2, self.moving_q.len())?;
+        ensure_len("moving.dq", 2, self.moving_dq.len())?;
+        ensure_len("rest.q", 2, self.rest_q.len())?;
+        ensure_finite("states", &[self.moving_q.clone(), self.moving_dq.clone(), self.rest_q.clone()].concat())
+    }
+}
+
+/// `max_q |g_i(q)|` for every joint: multi-start gradient ascent of `g_i²` (exact gradient
+/// by AD through Newton–Euler) from a lattice with `starts` points per revolute joint
+/// (each `q_j` is periodic). For prismatic joints the maximum is over `q_j ∈ [−1, 1]`.
+pub fn max_abs_gravity(robot: &Robot, starts: usize) -> Result<Vec<f64>> {
+    let n = robot.dof();
+    let total = starts.pow(n as u32).min(20_000);
+    let mut best = vec![0.0f64; n];
+    for s in 0..total {
+        let mut idx = s;
+        let start: Vec<f64> = (0..n)
+            .map(|_| {
+                let k = idx % starts;
+                idx /= starts;
+                -PI + (k as f64 + 0.5) * 2.0 * PI / starts as f64
+            })
+            .collect();
+        for i in 0..n {
+            let mut q = start.clone();
+            let mut value = dynamics::gravity_terms(robot, &q)?[i].abs();
+            let mut step = 0.5;
+            for _ in 0..200 {
+                let grad = gravity_gradient(robot, &q, i);
+                let norm = grad.iter().map(|x| x * x).sum::<f64>().sqrt();
+                if norm < 1e-13 {
+                    break;
+                }
+                let trial: Vec<f64> = q.iter().zip(&grad).map(|(x, g)| x + step * g / norm).collect();
+                let v = dynamics::gravity_terms(robot, &trial)?[i].abs();
+                if v > value {
+                    q = trial;
+                    value = v;
+                    step *= 1.5;
+                } else {
+                    step *= 0.3;
+                    if step < 1e-12 {
+                        break;
+                    }
+                }
+            }
+            best[i] = best[i].max(value);
+        }
+    }
+    Ok(best)
+}
+
+/// `∂|g_i|/∂q` by forward-mode AD through Newton–Euler.
+fn gravity_gradient(robot: &Robot, q: &[f64], i: usize) -> Vec<f64> {
+    let n = robot.dof();
+    let zero = vec![crate::scalar::dual(0.0, 0.0); n];
+    (0..n)
+        .map(|k| {
+            let dir: Vec<f64> = (0..n).map(|j| if j == k { 1.0 } else { 0.0 }).collect();
+            let tau = dynamics::rnea(robot, &crate::scalar::seed(q, &dir), &zero, &zero, Gravity::On, None).expect("lengths match");
+            tau[i].eps * tau[i].re.signum()
+        })
+        .collect()
+}
+
+/// i) The torque minimising `Ė = q̇ᵀτ` under `|τ_i| ≤ T_i`: `τ_i = −T_i sign q̇_i`, and
+/// `τ_i = 0` for a joint at rest (where any value is optimal).
+pub fn fastest_energy_decrease(dq: &[f64], bounds: &[f64]) -> Result<Vec<f64>> {
+    ensure_len("bounds T", dq.len(), bounds.len())?;
+    ensure_finite("q̇ and T", &[dq, bounds].concat())?;
+    if let Some(t) = bounds.iter().find(|t| **t < 0.0) {
+        return Err(OracleError::Physical { what: "torque bounds".into(), why: format!("T_i must be ≥ 0, got {t}") });
+    }
+    Ok(dq.iter().zip(bounds).map(|(&v, &t)| if v == 0.0 { 0.0 } else { -t * v.signum() }).collect())
+}
+
+/// ii) At rest, the torque minimising `Ë = τᵀM⁻¹τ − gᵀM⁻¹τ`: `τ = g(q)/2` (the unconstrained
+/// minimiser, `∇_τ Ë = M⁻¹(2τ − g) = 0`, Hessian `2M⁻¹ ≻ 0`). It must lie in the box: an
+/// error says which bound it violates (never the case when `T_i ≥ max_q |g_i|/2`).
+pub fn energy_decrease_at_rest(robot: &Robot, q: &[f64], bounds: &[f64]) -> Result<Vec<f64>> {
+    ensure_len("bounds T", robot.dof(), bounds.len())?;
+    let tau: Vec<f64> = dynamics::gravity_terms(robot, q)?.iter().map(|g| g / 2.0).collect();
+    if let Some((i, (t, b))) = tau.iter().zip(bounds).enumerate().find(|(_, (t, b))| t.abs() > **b) {
+        return Err(OracleError::Physical { what: "torque bounds".into(), why: format!("g/2 violates |τ_{}| ≤ T_{}: |{t}| > {b}", i + 1, i + 1) });
+    }
+    Ok(tau)
+}
+
+/// The answers of Exercise 4.
+#[derive(Clone, Debug)]
+pub struct Ex4Solution {
+    pub max_abs_gravity: Vec<f64>,
+    pub bounds: Vec<f64>,
+    /// i) `τ = −T sign q̇` (0 for joints at rest) and the resulting `Ė = q̇ᵀτ`.
+    pub bang_bang: Vec<f64>,
+    pub energy_rate: f64,
+    /// ii) `τ = g(q₀)/2`, `q̈`, and `Ë = q̈ᵀτ`, `T̈ = q̈ᵀMq̈`, `Ü = gᵀq̈`.
+    pub gravity_at_rest: Vec<f64>,
+    pub half_gravity: Vec<f64>,
+    pub acceleration_at_rest: Vec<f64>,
+    pub energy_second_derivative: f64,
+    pub kinetic_second_derivative: f64,
+    pub potential_second_derivative: f64,
+    /// `max_i |τ_i|/T_i` for `τ = g/2` (≤ 1/(2·margin)).
+    pub feasibility_ratio: f64,
+    /// `E(h) − E(0)` by an RK4 simulation from rest with `τ ≡ g(q₀)/2`, and `Ë h²/2`.
+    pub simulated_energy_change: f64,
+    pub predicted_energy_change: f64,
+    pub horizon: f64,
+}
+
+pub fn solve(f: &Ex4Fixture) -> Result<Ex4Solution> {
+    f.validate()?;
+    let robot = ex2::robot(&f.parameters)?;
+    let max_abs_gravity = max_abs_gravity(&robot, 12)?;
+    let bounds: Vec<f64> = max_abs_gravity.iter().map(|m| f.margin * m).collect();
+    let bang_bang = fastest_energy_decrease(&f.moving_dq, &bounds)?;
+    let energy_rate = f.moving_dq.iter().zip(&bang_bang).map(|(v, t)| v * t).sum();
+
+    let q0 = &f.rest_q;
+    let gravity_at_rest = dynamics::gravity_terms(&robot, q0)?;
+    let half_gravity = energy_decrease_at_rest(&robot, q0, &bounds)?;
+    let zero = vec![0.0; robot.dof()];
+    let ddq = dynamics::forward_dynamics(&robot, q0, &zero, &half_gravity)?;
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let m = dynamics::inertia_matrix(&robot, q0)?;
+    let m_ddq: Vec<f64> = (0..robot.dof()).map(|i| (0..robot.dof()).map(|j| m[(i, j)] * ddq[j]).sum()).collect();
+    let energy_second_derivative = dot(&ddq, &half_gravity);
+    let feasibility_ratio = half_gravity.iter().zip(&bounds).map(|(t, b)| t.abs() / b).fold(0.0, f64::max);
+
+    let horizon = 1e-2;
+    let tau = half_gravity.clone();
+    let traj = dynamics::simulate(&robot, q0, &zero, |_, _, _| tau.clone(), horizon / 100.0, 100)?;
+    let e0 = dynamics::energy(&robot, q0, &zero)?.total;
+    let last = traj.q.len() - 1;
+    let e1 = dynamics::energy(&robot, &traj.q[last], &traj.dq[last])?.total;
+    // τ is held constant, so E(h) − E(0) = ∫ q̇ᵀτ dt: compare with the quadratic prediction.
+    Ok(Ex4Solution {
+        bang_bang,
+        energy_rate,
+        acceleration_at_rest: ddq.clone(),
+        energy_second_derivative,
+        kinetic_second_derivative: dot(&ddq, &m_ddq),
+        potential_second_derivative: dot(&gravity_at_rest, &ddq),
+        feasibility_ratio,
+        simulated_energy_change: e1 - e0,
+        predicted_energy_change: 0.5 * energy_second_derivative * horizon * horizon,
+        horizon,
+        gravity_at_rest,
+        half_gravity,
+        max_abs_gravity,
+        bounds,
+    })
+}
+
+fn col(v: &[f64]) -> Col<f64> {
+    Col::from_fn(v.len(), |i| v[i])
+}
+
+impl Ex4Solution {
+    pub fn answers(&self) -> Answers {
+        let mut a = Answers::default();
+        a.push("max_abs_g", "max_q |g_i(q)| (multi-start ascent)", &col(&self.max_abs_gravity));
+        a.push("T", "bounds T_i = margin · max_q |g_i|", &col(&self.bounds));
+        a.push("tau_i", "i) τ = −T sign(q̇), 0 for joints at rest", &col(&self.bang_bang));
+        a.push("dE_i", "i) Ė = q̇ᵀτ = −Σ T_j |q̇_j|", self.energy_rate);
+        a.push("g_rest", "ii) g(q₀)", &col(&self.gravity_at_rest));
+        a.push("tau_ii", "ii) τ = g(q₀)/2", &col(&self.half_gravity));
+        a.push("ddq_ii", "ii) q̈ = M⁻¹(τ − g)", &col(&self.acceleration_at_rest));
+        a.push("ddE_ii", "ii) Ë = q̈ᵀτ = −¼ gᵀM⁻¹g", self.energy_second_derivative);
+        a.push("ddT_ii", "ii) T̈ = q̈ᵀMq̈ = ¼ gᵀM⁻¹g", self.kinetic_second_derivative);
+        a.push("ddU_ii", "ii) Ü = gᵀq̈ = −½ gᵀM⁻¹g", self.potential_second_derivative);
+        a.push("feasibility", "max_i |τ_i|/T_i for τ = g/2 (≤ 1/(2·margin))", self.feasibility_ratio);
+        a.push("horizon", "simulation horizon h (s)", self.horizon);
+        a.push("E_change_simulated", "E(h) − E(0), RK4 from rest with τ ≡ g/2", self.simulated_energy_change);
+        a.push("E_change_predicted", "Ë h²/2", self.predicted_energy_change);
+        a
+    }
+}
