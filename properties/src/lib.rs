@@ -12,3 +12,6 @@ pub mod contract;
 pub mod strategies;
 pub mod submissions;
 pub mod theorems;
+
+pub use faer;
+pub use oracle;

@@ -4,11 +4,19 @@
 
 pub mod dynamics;
 pub mod energy;
+pub mod ex2;
 pub mod redundancy;
 
 pub use dynamics::Dynamics;
 pub use energy::EnergyDecrease;
+pub use ex2::{Ex2Model, Ex2Parameters};
 pub use redundancy::{ClearanceAnswer, Redundancy};
+
+/// Everything a submission can implement. Implement the traits you cover (an empty
+/// `impl Dynamics for Mine {}` means "not implemented" for all of its methods).
+pub trait Submission: Redundancy + Dynamics + Ex2Model + EnergyDecrease {}
+
+impl<T: Redundancy + Dynamics + Ex2Model + EnergyDecrease + ?Sized> Submission for T {}
 
 /// Why a submission gave no answer.
 #[derive(Clone, Debug, PartialEq)]

@@ -5,6 +5,8 @@ use faer::{Col, Mat, MatRef};
 use oracle::chain::Chain;
 use oracle::clearance::{clearance, Obstacle};
 use oracle::dynamics::{self, Gravity, Robot, Wrench};
+use oracle::exam::ex2::{self, closed_form as cf};
+use crate::contract::Ex2Parameters;
 use oracle::redundancy::{self, RankPolicy};
 
 /// The reference implementation as a submission.
@@ -60,5 +62,48 @@ impl crate::contract::EnergyDecrease for Oracle {
     }
     fn energy_decrease_at_rest(&self, robot: &Robot, q: &[f64], bounds: &[f64]) -> Answer<Vec<f64>> {
         Ok(oracle::exam::ex4::energy_decrease_at_rest(robot, q, bounds)?)
+    }
+}
+
+/// The Exercise-2 answers of the oracle come from the general DH machinery (not from the
+/// closed forms, which are what the checks compare against).
+impl crate::contract::Ex2Model for Oracle {
+    fn coefficients(&self, p: &Ex2Parameters) -> Answer<Vec<f64>> {
+        Ok(cf::coefficients(p).to_vec())
+    }
+    fn regressor(&self, p: &Ex2Parameters, q: [f64; 2], dq: [f64; 2], ddq: [f64; 2]) -> Answer<Mat<f64>> {
+        let y = cf::regressor(p.g0, q, dq, ddq);
+        Ok(Mat::from_fn(2, 6, |i, j| y[i][j]))
+    }
+    fn inertia_matrix(&self, p: &Ex2Parameters, q: [f64; 2]) -> Answer<Mat<f64>> {
+        Ok(dynamics::inertia_matrix(&ex2::robot(p)?, &q)?)
+    }
+    fn velocity_terms(&self, p: &Ex2Parameters, q: [f64; 2], dq: [f64; 2]) -> Answer<Vec<f64>> {
+        Ok(dynamics::velocity_terms(&ex2::robot(p)?, &q, &dq)?)
+    }
+    fn factorization(&self, p: &Ex2Parameters, q: [f64; 2], dq: [f64; 2]) -> Answer<Mat<f64>> {
+        Ok(dynamics::coriolis_matrix(&ex2::robot(p)?, &q, &dq)?)
+    }
+    fn gravity_terms(&self, p: &Ex2Parameters, q: [f64; 2]) -> Answer<Vec<f64>> {
+        Ok(dynamics::gravity_terms(&ex2::robot(p)?, &q)?)
+    }
+    fn desired_torque(&self, p: &Ex2Parameters, t: f64) -> Answer<Vec<f64>> {
+        let pi4 = std::f64::consts::FRAC_PI_4;
+        Ok(dynamics::inverse_dynamics(&ex2::robot(p)?, &[2.0 * t, pi4], &[2.0, 0.0], &[0.0, 0.0], Gravity::On, None)?)
+    }
+    fn equilibria(&self, p: &Ex2Parameters) -> Answer<Vec<[f64; 2]>> {
+        Ok(ex2::equilibria(&ex2::robot(p)?, 24)?.into_iter().map(|e| e.q).collect())
+    }
+    fn balancing(&self, p: &Ex2Parameters) -> Answer<Ex2Parameters> {
+        Ok(cf::balanced(p))
+    }
+    fn tip_acceleration(&self, p: &Ex2Parameters, q: [f64; 2], force: [f64; 2]) -> Answer<Vec<f64>> {
+        let robot = ex2::robot(p)?;
+        let j = oracle::kinematics::jacobian(robot.chain(), &q)?;
+        let f3 = [0.0, force[0], force[1]];
+        let jtf: Vec<f64> = (0..2).map(|k| (0..3).map(|r| j[(r, k)] * f3[r]).sum()).collect();
+        // At rest with τ = 0: M q̈ + g = Jᵀ F, with g ≡ 0 for balanced parameters.
+        let ddq = dynamics::forward_dynamics(&robot, &q, &[0.0, 0.0], &jtf)?;
+        Ok((1..3).map(|r| (0..2).map(|k| j[(r, k)] * ddq[k]).sum()).collect())
     }
 }
