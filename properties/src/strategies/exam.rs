@@ -78,3 +78,12 @@ pub fn ex4_case() -> impl Strategy<Value = Ex4Case> {
             g[0].hypot(g[1]) >= 0.1
         })
 }
+
+/// Random Exercise-2 parameters with 6 random states `(q, q̇, q̈)` (angles in whole
+/// hundredths of a radian in `[−π, π]`, rates in `[−3, 3]`).
+pub fn ex2_case() -> impl Strategy<Value = crate::theorems::ex2::Ex2Case> {
+    let a = || scaled(-314..=314, 0.01);
+    let v = || scaled(-30..=30, 0.1);
+    let state = move || ((a(), a()), (v(), v()), (v(), v())).prop_map(|((q1, q2), (d1, d2), (e1, e2))| [[q1, q2], [d1, d2], [e1, e2]]);
+    (ex2_parameters(), prop::collection::vec(state(), 6)).prop_map(|(parameters, states)| crate::theorems::ex2::Ex2Case { parameters, states })
+}

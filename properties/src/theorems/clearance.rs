@@ -57,3 +57,16 @@ pub fn clearance_gradient_matches_finite_differences<S: Redundancy + ?Sized>(s: 
     }
     Ok(())
 }
+
+/// **H, P_m and ∇H equal the oracle's** where the closest point is unique.
+pub fn clearance_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &ClearanceCase) -> Result<(), TestCaseError> {
+    let got = answer("clearance", s.clearance(&c.chain, &c.q, &c.obstacle))?;
+    let clr = oracle::clearance::clearance(&c.chain, &c.q, &c.obstacle).map_err(|e| TestCaseError::reject(e.to_string()))?;
+    let grad = clr.gradient(&c.chain, &c.q).map_err(|e| TestCaseError::reject(e.to_string()))?;
+    let tol = Tol::scaled(1e-8, 1.0);
+    ensure(tol.matches(got.clearance, clr.clearance), || format!("H = {:.9}, expected {:.9}", got.clearance, clr.clearance))?;
+    for k in 0..3 {
+        ensure(tol.matches(got.closest_point[k], clr.closest.position[k]), || format!("P_m = {:?}, expected {:?}", got.closest_point, clr.closest.position.0))?;
+    }
+    crate::compare::col_close("∇H", &got.gradient, &grad, tol)
+}

@@ -7,6 +7,7 @@
 
 pub mod clearance;
 pub mod energy;
+pub mod ex2;
 pub mod redundancy;
 
 use crate::contract::Answer;
@@ -14,7 +15,18 @@ use proptest::test_runner::TestCaseError;
 
 /// The submission's answer, or a failure naming the method.
 pub fn answer<T>(method: &str, a: Answer<T>) -> Result<T, TestCaseError> {
-    a.map_err(|why| TestCaseError::fail(format!("{method}: {why}")))
+    a.map_err(|why| {
+        if why == crate::contract::Unavailable::NotImplemented {
+            crate::grade::run::note_not_implemented();
+        }
+        TestCaseError::fail(format!("{method}: {why}"))
+    })
+}
+
+/// Checks that every entry of a submission's vector is finite and that it has `n` entries.
+pub fn finite_vec(what: &str, v: &[f64], n: usize) -> Result<(), TestCaseError> {
+    crate::compare::ensure(v.len() == n, || format!("{what} has {} entries, expected {n}", v.len()))?;
+    crate::compare::ensure(v.iter().all(|x| x.is_finite()), || format!("{what} has a non-finite entry: {v:?}"))
 }
 
 /// Runs `check` on cases from `strategy` with a fixed seed and nothing persisted, and

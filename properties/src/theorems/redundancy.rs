@@ -169,3 +169,22 @@ pub fn pseudoinverse_penrose<S: Redundancy + ?Sized>(s: &S, a: &Mat<f64>) -> Res
     let pa = &p * a;
     mat_close("(A# A)ᵀ (must equal A# A)", pa.transpose(), pa.as_ref(), tol)
 }
+
+/// **PG equals the oracle's** for the same `J, v, α, ∇H` (the PG command is unique).
+pub fn pg_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> Result<(), TestCaseError> {
+    let got = answer("projected_gradient", s.projected_gradient(c.j.as_ref(), &c.v, c.alpha, &c.grad))?;
+    let expected = oracle::redundancy::projected_gradient(c.j.as_ref(), &c.v, c.alpha, &c.grad, RankPolicy::default())
+        .map_err(|e| TestCaseError::reject(e.to_string()))?
+        .qdot;
+    col_close("q̇_PG", &got, &expected, Tol::scaled(1e-7, max_abs(expected.as_mat())))
+}
+
+/// **TP equals the oracle's** for two arbitrary tasks (`J₁` full row rank, `J₂P₁` of
+/// unambiguous rank): the TP command is unique.
+pub fn tp_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> Result<(), TestCaseError> {
+    let got = answer("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &c.v2))?;
+    let expected = oracle::redundancy::task_priority_two(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &c.v2, RankPolicy::default())
+        .map_err(|e| TestCaseError::reject(e.to_string()))?
+        .qdot;
+    col_close("q̇_TP", &got, &expected, Tol::scaled(1e-7, max_abs(expected.as_mat())))
+}

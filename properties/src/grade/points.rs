@@ -1,0 +1,101 @@
+//! Points and visibility per check, from a TOML file the instructor edits
+//! (`fixtures/points.toml` by default, or the file named by `MIDTERM_POINTS`):
+//!
+//! ```toml
+//! [checks.pg_realises_primary_task]
+//! points = 3
+//! visibility = "visible"        # "visible" | "hidden" | "after_due_date" | "after_published"
+//! ```
+//!
+//! A check missing from the file keeps its default points and is visible; a name in the
+//! file that is not a check is an error (a typo would silently change the grading).
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Gradescope's visibility of a test.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Visibility {
+    #[default]
+    Visible,
+    Hidden,
+    AfterDueDate,
+    AfterPublished,
+}
+
+impl Visibility {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Visibility::Visible => "visible",
+            Visibility::Hidden => "hidden",
+            Visibility::AfterDueDate => "after_due_date",
+            Visibility::AfterPublished => "after_published",
+        }
+    }
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Entry {
+    points: Option<f64>,
+    #[serde(default)]
+    visibility: Visibility,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    #[serde(default)]
+    checks: BTreeMap<String, Entry>,
+}
+
+/// Points and visibility of every check.
+#[derive(Clone, Debug, Default)]
+pub struct Points {
+    entries: BTreeMap<String, (Option<f64>, Visibility)>,
+}
+
+impl Points {
+    /// Parses a points file, rejecting unknown check names and negative points.
+    pub fn parse(what: &str, text: &str) -> Result<Points, String> {
+        let file: File = toml::from_str(text).map_err(|e| format!("cannot read points file {what}: {e}"))?;
+        let names: Vec<&str> = super::registry().iter().map(|c| c.name).collect();
+        let mut entries = BTreeMap::new();
+        for (name, e) in file.checks {
+            if !names.contains(&name.as_str()) {
+                return Err(format!("points file {what}: no check is named {name:?} (known checks: {})", names.join(", ")));
+            }
+            if let Some(p) = e.points {
+                if !(p >= 0.0 && p.is_finite()) {
+                    return Err(format!("points file {what}: check {name} has invalid points {p}"));
+                }
+            }
+            entries.insert(name, (e.points, e.visibility));
+        }
+        Ok(Points { entries })
+    }
+
+    pub fn read(path: &Path) -> Result<Points, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read points file {}: {e}", path.display()))?;
+        Points::parse(&path.display().to_string(), &text)
+    }
+
+    /// `MIDTERM_POINTS` if set, else the repository's `fixtures/points.toml`.
+    pub fn default_file() -> Result<Points, String> {
+        match std::env::var_os("MIDTERM_POINTS") {
+            Some(p) => Points::read(Path::new(&p)),
+            None => Points::read(&oracle::exam::fixture::fixtures_dir().join("points.toml")),
+        }
+    }
+
+    /// Points of a check (its default if the file does not say).
+    pub fn points(&self, name: &str, default: f64) -> f64 {
+        self.entries.get(name).and_then(|e| e.0).unwrap_or(default)
+    }
+
+    pub fn visibility(&self, name: &str) -> Visibility {
+        self.entries.get(name).map(|e| e.1).unwrap_or_default()
+    }
+}

@@ -1,0 +1,127 @@
+//! Running checks: deterministic proptest runs, "not implemented" detection, time budgets
+//! and panic isolation.
+
+use super::{Check, Verdict};
+use crate::config;
+use crate::contract::Submission;
+use proptest::strategy::Strategy;
+use proptest::test_runner::{Config, RngSeed, TestCaseError, TestError, TestRunner};
+use std::cell::Cell;
+use std::time::{Duration, Instant};
+
+/// How checks run.
+#[derive(Clone, Debug)]
+pub struct Settings {
+    /// The RNG seed of every property check.
+    pub seed: u64,
+    /// Multiplies each check's default number of cases.
+    pub case_scale: f64,
+    /// Wall-clock budget of one check.
+    pub time_budget: Duration,
+}
+
+impl Default for Settings {
+    /// Seed from `MIDTERM_SEED`, cases scaled by `MIDTERM_CASE_SCALE` (default 1), 20 s per
+    /// check.
+    fn default() -> Self {
+        let scale = std::env::var("MIDTERM_CASE_SCALE").ok().and_then(|v| v.parse().ok()).filter(|x: &f64| *x > 0.0).unwrap_or(1.0);
+        Settings { seed: config::seed(), case_scale: scale, time_budget: Duration::from_secs(20) }
+    }
+}
+
+thread_local! {
+    static NOT_IMPLEMENTED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Records that a contract method answered "not implemented" (called by
+/// [`crate::theorems::answer`]).
+pub fn note_not_implemented() {
+    NOT_IMPLEMENTED.with(|f| f.set(true));
+}
+
+fn take_not_implemented() -> bool {
+    NOT_IMPLEMENTED.with(|f| f.replace(false))
+}
+
+/// Runs `check` on `cases` (scaled) cases of `strategy` with the settings' seed: the
+/// verdict, with the shrunk counterexample on failure.
+pub fn property<St, F>(settings: &Settings, cases: u32, strategy: St, check: F) -> Verdict
+where
+    St: Strategy,
+    St::Value: std::fmt::Debug,
+    F: Fn(&St::Value) -> Result<(), TestCaseError>,
+{
+    take_not_implemented();
+    let config = Config {
+        cases: ((cases as f64 * settings.case_scale).round() as u32).max(1),
+        rng_seed: RngSeed::Fixed(settings.seed),
+        failure_persistence: None,
+        max_global_rejects: 8192,
+        max_shrink_iters: 512,
+        ..Config::default()
+    };
+    let mut runner = TestRunner::new(config);
+    let result = runner.run(&strategy, |case| check(&case));
+    let not_implemented = take_not_implemented();
+    match result {
+        Ok(()) => Verdict::Passed,
+        Err(TestError::Fail(why, _)) if not_implemented => Verdict::NotImplemented { message: why.to_string() },
+        Err(TestError::Fail(why, case)) => Verdict::Failed { message: why.to_string(), counterexample: Some(format!("{case:#?}")) },
+        Err(TestError::Abort(why)) => Verdict::Errored(format!("the check could not generate its cases: {why}")),
+    }
+}
+
+/// Runs a check without generated inputs (a frozen answer): `Err` is a failure.
+pub fn single(check: impl FnOnce() -> Result<(), TestCaseError>) -> Verdict {
+    take_not_implemented();
+    let result = check();
+    let not_implemented = take_not_implemented();
+    match result {
+        Ok(()) => Verdict::Passed,
+        Err(e) if not_implemented => Verdict::NotImplemented { message: e.to_string() },
+        Err(e) => Verdict::Failed { message: e.to_string(), counterexample: None },
+    }
+}
+
+/// A submission shared with the checks' worker threads.
+pub type Shared = std::sync::Arc<dyn Submission + Send + Sync>;
+
+/// Runs one check in its own thread, within the time budget; a panic or a timeout of the
+/// submission becomes an [`Verdict::Errored`], never a crash of the harness. A check that
+/// overruns is abandoned (its thread is detached and its result ignored).
+pub fn run_check(check: &Check, submission: &Shared, settings: &Settings) -> (Verdict, Duration) {
+    let start = Instant::now();
+    let (tx, rx) = std::sync::mpsc::channel();
+    let (check_copy, sub, set) = (*check, submission.clone(), settings.clone());
+    let spawned = std::thread::Builder::new().name(check.name.to_string()).spawn(move || {
+        let v = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| (check_copy.run)(&*sub, &set)));
+        let _ = tx.send(v);
+    });
+    let verdict = match spawned {
+        Err(e) => Verdict::Errored(format!("could not start the check's thread: {e}")),
+        Ok(_) => match rx.recv_timeout(settings.time_budget) {
+            Ok(Ok(v)) => v,
+            Ok(Err(panic)) => Verdict::Errored(format!("the submission panicked: {}", panic_message(&panic))),
+            Err(_) => Verdict::Errored(format!("exceeded the time budget of {:.0} s", settings.time_budget.as_secs_f64())),
+        },
+    };
+    (verdict, start.elapsed())
+}
+
+fn panic_message(p: &Box<dyn std::any::Any + Send>) -> String {
+    p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_else(|| "(non-string panic payload)".into())
+}
+
+/// Grades a submission: every check of the registry, in order, with the points file.
+pub fn grade(submission: &Shared, settings: &Settings, points: &super::Points, mut progress: impl FnMut(usize, usize, &str)) -> super::Report {
+    let checks = super::registry();
+    let total = checks.len();
+    let mut results = Vec::with_capacity(total);
+    for (i, check) in checks.iter().enumerate() {
+        progress(i, total, check.name);
+        let (verdict, duration) = run_check(check, submission, settings);
+        results.push(super::report::CheckResult::new(check, verdict, duration, points));
+    }
+    progress(total, total, "");
+    super::Report { seed: settings.seed, results }
+}
