@@ -1,8 +1,9 @@
 //! `midterm`: the project's command line.
 //!
 //! ```text
-//! midterm                          # the main job (for now: the full Exercise 1 solution)
-//! midterm exam ex1 [--fixture F] [--json]
+//! midterm                          # the main job: grade the bundled typical-student submission
+//! midterm grade [--submission NAME] [--results results.json] [--seed N]
+//! midterm exam ex1|ex2|ex3|ex4 [--fixture F] [--json]
 //! ```
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -19,6 +20,21 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Grade a bundled submission with every check and print the report.
+    Grade {
+        /// Which bundled submission.
+        #[arg(long, value_enum, default_value = "student")]
+        submission: Bundled,
+        /// Also write Gradescope's results.json here.
+        #[arg(long)]
+        results: Option<PathBuf>,
+        /// RNG seed of the checks (default: MIDTERM_SEED or 20240424).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Points file (default: MIDTERM_POINTS or fixtures/points.toml).
+        #[arg(long)]
+        points: Option<PathBuf>,
+    },
     /// Solve an exercise of the exam from its fixture (or another fixture of the same schema).
     Exam {
         exercise: Exercise,
@@ -29,6 +45,48 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Bundled {
+    /// The typical student: realistic mistakes, partial credit.
+    Student,
+    /// The oracle itself: 100 %.
+    Oracle,
+}
+
+fn grade(submission: Bundled, results: Option<PathBuf>, seed: Option<u64>, points: Option<PathBuf>) -> Result<String, String> {
+    use properties::grade::{self, Points, Settings, Shared};
+    use std::io::IsTerminal;
+    let points = match points {
+        Some(p) => Points::read(&p)?,
+        None => Points::default_file()?,
+    };
+    let mut settings = Settings::default();
+    if let Some(seed) = seed {
+        settings.seed = seed;
+    }
+    let (name, sub): (&str, Shared) = match submission {
+        Bundled::Student => ("typical student", std::sync::Arc::new(properties::submissions::student::TypicalStudent)),
+        Bundled::Oracle => ("oracle", std::sync::Arc::new(properties::submissions::Oracle)),
+    };
+    // The submission's panics are reported as results; keep their noise off the terminal.
+    std::panic::set_hook(Box::new(|_| {}));
+    let interactive = std::io::stderr().is_terminal();
+    let report = grade::grade(&sub, &settings, &points, |done, total, check| {
+        if interactive {
+            eprint!("\r\x1b[2Kgrading: {done}/{total} {check}");
+            if done == total {
+                eprintln!();
+            }
+        }
+    });
+    let _ = std::panic::take_hook();
+    if let Some(path) = results {
+        let json = serde_json::to_string_pretty(&report.to_gradescope()).expect("report serialises");
+        std::fs::write(&path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    Ok(format!("Grading the {name} submission\n\n{}", report.to_table()))
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -89,7 +147,8 @@ fn solve(exercise: Exercise, fixture: Option<PathBuf>) -> Result<(String, oracle
 fn run(cli: Cli) -> Result<String, String> {
     oracle::init();
     let (exercise, fixture, json) = match cli.command {
-        None => (Exercise::Ex1, None, false),
+        None => return grade(Bundled::Student, None, None, None),
+        Some(Command::Grade { submission, results, seed, points }) => return grade(submission, results, seed, points),
         Some(Command::Exam { exercise, fixture, json }) => (exercise, fixture, json),
     };
     let (title, answers) = solve(exercise, fixture)?;

@@ -57,7 +57,9 @@ where
         rng_seed: RngSeed::Fixed(settings.seed),
         failure_persistence: None,
         max_global_rejects: 8192,
-        max_shrink_iters: 512,
+        // Shrink to the end (proptest reports on stderr when it gives up), within 5 s.
+        max_shrink_iters: 100_000,
+        max_shrink_time: 5_000,
         ..Config::default()
     };
     let mut runner = TestRunner::new(config);

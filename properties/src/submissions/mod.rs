@@ -4,5 +4,6 @@
 pub mod energy_mutants;
 pub mod mutants;
 pub mod oracle_submission;
+pub mod student;
 
 pub use oracle_submission::Oracle;
