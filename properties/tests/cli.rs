@@ -30,9 +30,18 @@ mod tempfile_path {
 
 const EXAM: &str = include_str!("../../fixtures/ex1.toml");
 
+/// The main command grades the typical student: partial credit, every check listed.
 #[test]
-fn default_command_prints_exercise_1() {
+fn default_command_grades_the_typical_student() {
     let out = midterm(&[]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("Grading the typical student submission") && text.contains("pg_realises_primary_task") && text.contains("score 14.0 / 45.0"), "{text}");
+}
+
+#[test]
+fn exam_ex1_prints_exercise_1() {
+    let out = midterm(&["exam", "ex1"]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("dq_PG") && text.contains("0.2155") && text.contains("-0.6464") && text.contains("1.6464"), "{text}");

@@ -51,6 +51,9 @@ pub struct Check {
     pub name: &'static str,
     /// The exercise or topic.
     pub topic: &'static str,
+    /// The contract trait the check exercises (`"Redundancy"`, `"Dynamics"`, `"Ex2Model"`,
+    /// `"EnergyDecrease"`).
+    pub contract: &'static str,
     /// The claim, in one sentence.
     pub claim: &'static str,
     pub kind: Kind,
