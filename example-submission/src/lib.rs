@@ -1,0 +1,144 @@
+//! A student's solution of Exercises 1 and 4, written against the harness's contract
+//! traits. `tests/grade.rs` grades it with `properties::grade!`.
+
+use properties::contract::{Answer, ClearanceAnswer, Dynamics, EnergyDecrease, Ex2Model, Redundancy, Unavailable};
+use properties::faer::{Col, Mat, MatRef};
+use properties::oracle::chain::{Chain, Joint};
+use properties::oracle::clearance::Obstacle;
+use properties::oracle::dynamics::Robot;
+
+/// My submission.
+pub struct MySolution;
+
+/// Pseudoinverse by SVD; singular values below `1e-10 · scale` are zero.
+fn pinv(j: MatRef<'_, f64>, scale: f64) -> Answer<Mat<f64>> {
+    let svd = j.thin_svd().map_err(|e| Unavailable::Failed(format!("SVD failed: {e:?}")))?;
+    let s = svd.S().column_vector();
+    let smax = if s.nrows() > 0 { s[0] } else { 0.0 };
+    let tol = 1e-10 * smax.max(scale);
+    let mut out = Mat::zeros(j.ncols(), j.nrows());
+    for k in 0..s.nrows() {
+        if s[k] > tol {
+            out += (svd.V().col(k) * svd.U().col(k).transpose()) * properties::faer::Scale(1.0 / s[k]);
+        }
+    }
+    Ok(out)
+}
+
+fn norm(m: MatRef<'_, f64>) -> f64 {
+    let mut s = 0.0;
+    for j in 0..m.ncols() {
+        for i in 0..m.nrows() {
+            s += m[(i, j)] * m[(i, j)];
+        }
+    }
+    s.sqrt()
+}
+
+/// Planar forward kinematics: the joint positions `O_0 … O_n`.
+fn planar_joints(chain: &Chain, q: &[f64]) -> Answer<Vec<[f64; 2]>> {
+    if chain.links().iter().any(|l| l.joint != Joint::Revolute || l.alpha != 0.0 || l.d != 0.0) || q.len() != chain.dof() {
+        return Err(Unavailable::Failed("only planar nR arms are supported".into()));
+    }
+    let (mut p, mut angle, mut out) = ([0.0, 0.0], 0.0, vec![[0.0, 0.0]]);
+    for (l, qi) in chain.links().iter().zip(q) {
+        angle += qi + l.theta;
+        p = [p[0] + l.a * angle.cos(), p[1] + l.a * angle.sin()];
+        out.push(p);
+    }
+    Ok(out)
+}
+
+impl Redundancy for MySolution {
+    fn pseudoinverse(&self, j: MatRef<'_, f64>) -> Answer<Mat<f64>> {
+        pinv(j, 0.0)
+    }
+
+    fn projected_gradient(&self, j: MatRef<'_, f64>, v: &Col<f64>, alpha: f64, grad: &Col<f64>) -> Answer<Col<f64>> {
+        let jp = pinv(j, 0.0)?;
+        let step = grad * properties::faer::Scale(alpha);
+        Ok(&step + &jp * (v - j * &step))
+    }
+
+    fn task_priority(&self, j1: MatRef<'_, f64>, v1: &Col<f64>, j2: MatRef<'_, f64>, v2: &Col<f64>) -> Answer<Col<f64>> {
+        let scale = norm(j1).max(norm(j2));
+        let j1p = pinv(j1, scale)?;
+        let n = j1.ncols();
+        let p1 = Mat::<f64>::identity(n, n) - &j1p * j1;
+        let first = &j1p * v1;
+        Ok(&first + pinv((j2 * &p1).as_ref(), scale)? * (v2 - j2 * &first))
+    }
+
+    fn clearance(&self, chain: &Chain, q: &[f64], obstacle: &Obstacle) -> Answer<ClearanceAnswer> {
+        let joints = planar_joints(chain, q)?;
+        let c = [obstacle.center.0[0], obstacle.center.0[1]];
+        // Closest point on each segment O_{i−1} O_i; keep the best (link, point).
+        let mut best = (f64::INFINITY, 0usize, [0.0, 0.0]);
+        for i in 1..joints.len() {
+            let (a, b) = (joints[i - 1], joints[i]);
+            let ab = [b[0] - a[0], b[1] - a[1]];
+            let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+            let t = if len2 > 0.0 { (((c[0] - a[0]) * ab[0] + (c[1] - a[1]) * ab[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
+            let p = [a[0] + t * ab[0], a[1] + t * ab[1]];
+            let d = ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt();
+            if d < best.0 {
+                best = (d, i, p);
+            }
+        }
+        let (d, link, p) = best;
+        if d == 0.0 {
+            return Err(Unavailable::Failed("the arm passes through the obstacle centre".into()));
+        }
+        let u = [(p[0] - c[0]) / d, (p[1] - c[1]) / d];
+        // ∇H_j = uᵀ ∂P_m/∂q_j = uᵀ (ẑ × (P_m − O_{j−1})) for the joints before the point.
+        let gradient = Col::from_fn(q.len(), |j| if j < link { u[0] * -(p[1] - joints[j][1]) + u[1] * (p[0] - joints[j][0]) } else { 0.0 });
+        Ok(ClearanceAnswer { clearance: d - obstacle.radius, closest_point: [p[0], p[1], 0.0], gradient })
+    }
+}
+
+impl EnergyDecrease for MySolution {
+    fn fastest_energy_decrease(&self, _robot: &Robot, _q: &[f64], dq: &[f64], bounds: &[f64]) -> Answer<Vec<f64>> {
+        Ok(dq.iter().zip(bounds).map(|(v, t)| if *v == 0.0 { 0.0 } else { -t * v.signum() }).collect())
+    }
+
+    fn energy_decrease_at_rest(&self, robot: &Robot, q: &[f64], _bounds: &[f64]) -> Answer<Vec<f64>> {
+        // g(q) = ∂U/∂q with U = −Σ m_i gᵀ p_ci, by central differences of my own U.
+        let u = |q: &[f64]| -> f64 {
+            let mut rot = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+            let mut pos = [0.0; 3];
+            let mut energy = 0.0;
+            for ((l, body), qi) in robot.chain().links().iter().zip(robot.bodies()).zip(q) {
+                let (theta, d) = if l.joint == Joint::Revolute { (qi + l.theta, l.d) } else { (l.theta, qi + l.d) };
+                let (st, ct, sa, ca) = (theta.sin(), theta.cos(), l.alpha.sin(), l.alpha.cos());
+                let a = [[ct, -st * ca, st * sa], [st, ct * ca, -ct * sa], [0.0, sa, ca]];
+                let offset = [l.a * ct, l.a * st, d];
+                for r in 0..3 {
+                    pos[r] += (0..3).map(|k| rot[r][k] * offset[k]).sum::<f64>();
+                }
+                let mut next = [[0.0; 3]; 3];
+                for r in 0..3 {
+                    for c in 0..3 {
+                        next[r][c] = (0..3).map(|k| rot[r][k] * a[k][c]).sum();
+                    }
+                }
+                rot = next;
+                let com: Vec<f64> = (0..3).map(|r| pos[r] + (0..3).map(|k| rot[r][k] * body.com[k]).sum::<f64>()).collect();
+                energy -= body.mass * (0..3).map(|r| robot.gravity()[r] * com[r]).sum::<f64>();
+            }
+            energy
+        };
+        let h = 1e-5;
+        Ok((0..q.len())
+            .map(|k| {
+                let (mut p, mut m) = (q.to_vec(), q.to_vec());
+                p[k] += h;
+                m[k] -= h;
+                (u(&p) - u(&m)) / (4.0 * h) // g/2 = ½ ∂U/∂q
+            })
+            .collect())
+    }
+}
+
+// Not attempted: the grade! call below selects the two contracts above.
+impl Dynamics for MySolution {}
+impl Ex2Model for MySolution {}
