@@ -156,3 +156,16 @@ pub fn assert_names_cover_registry(names: &[&str]) {
     let unknown: Vec<&&str> = names.iter().filter(|n| !registry.contains(n)).collect();
     assert!(missing.is_empty() && unknown.is_empty(), "grade! macro out of date: missing {missing:?}, unknown {unknown:?}");
 }
+
+/// Runs the checks in order until one does not pass: its name and explanation, or `None`
+/// if the submission passes every check (used by the mutation test).
+pub fn first_failure(submission: &Shared, settings: &Settings) -> Option<(&'static str, String)> {
+    for check in super::registry() {
+        let (verdict, _) = run_check(&check, submission, settings);
+        let result = super::report::CheckResult::new(&check, verdict, Duration::ZERO, &super::Points::default());
+        if result.status != super::Status::Passed {
+            return Some((check.name, result.explanation(settings.seed)));
+        }
+    }
+    None
+}

@@ -73,6 +73,9 @@ impl Redundancy for RedundancyMutant {
     }
 
     fn projected_gradient(&self, j: MatRef<'_, f64>, v: &Col<f64>, alpha: f64, grad: &Col<f64>) -> Answer<Col<f64>> {
+        if !matches!(self, RedundancyMutant::PinvByTranspose | RedundancyMutant::NoRankTolerance | RedundancyMutant::NoProjector) {
+            return Oracle.projected_gradient(j, v, alpha, grad);
+        }
         let jp = self.pinv(j)?;
         let n = j.ncols();
         let step = grad * faer::Scale(alpha);
@@ -84,10 +87,11 @@ impl Redundancy for RedundancyMutant {
     }
 
     fn task_priority(&self, j1: MatRef<'_, f64>, v1: &Col<f64>, j2: MatRef<'_, f64>, v2: &Col<f64>) -> Answer<Col<f64>> {
-        let (j1, v1, j2, v2) = match self {
-            RedundancyMutant::SwappedTaskOrder => (j2, v2, j1, v1),
-            _ => (j1, v1, j2, v2),
-        };
+        match self {
+            RedundancyMutant::SwappedTaskOrder => return Oracle.task_priority(j2, v2, j1, v1),
+            RedundancyMutant::PinvByTranspose | RedundancyMutant::NoRankTolerance | RedundancyMutant::UnrestrictedSecondTask => {}
+            _ => return Oracle.task_priority(j1, v1, j2, v2),
+        }
         let j1p = self.pinv(j1)?;
         let n = j1.ncols();
         let p1 = Mat::<f64>::identity(n, n) - &j1p * j1;

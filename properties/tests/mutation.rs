@@ -1,0 +1,38 @@
+//! Mutation testing of the harness: every mutant of the corpus is caught by at least one
+//! check, and the correct implementations are never flagged, over 20 seeds.
+
+use properties::grade::run::first_failure;
+use properties::grade::{Settings, Shared};
+use properties::submissions::corpus::Mutant;
+use properties::submissions::Oracle;
+use std::sync::Arc;
+
+#[test]
+fn every_mutant_is_caught_by_some_check() {
+    oracle::init();
+    let settings = Settings::default();
+    let corpus = Mutant::all();
+    assert!(corpus.len() >= 20, "the corpus has {} mutants", corpus.len());
+    let mut survivors = Vec::new();
+    for m in &corpus {
+        let sub: Shared = Arc::new(*m);
+        match first_failure(&sub, &settings) {
+            Some((check, _)) => eprintln!("{m:?}: caught by {check}"),
+            None => survivors.push(*m),
+        }
+    }
+    eprintln!("kill rate: {}/{}", corpus.len() - survivors.len(), corpus.len());
+    assert!(survivors.is_empty(), "mutants that pass every check: {survivors:?}");
+}
+
+#[test]
+fn the_oracle_is_never_flagged_over_20_seeds() {
+    oracle::init();
+    let sub: Shared = Arc::new(Oracle);
+    for seed in 1..=20 {
+        let settings = Settings { seed, ..Settings::default() };
+        if let Some((check, why)) = first_failure(&sub, &settings) {
+            panic!("seed {seed}: the oracle fails {check}:\n{why}");
+        }
+    }
+}
