@@ -13,6 +13,7 @@ pub mod grade;
 pub mod strategies;
 pub mod submissions;
 pub mod theorems;
+pub mod variants;
 
 pub use faer;
 pub use oracle;

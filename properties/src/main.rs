@@ -44,6 +44,10 @@ enum Command {
         /// Print every quantity as JSON (matrices as arrays of rows).
         #[arg(long)]
         json: bool,
+        /// Draw a random well-posed variant from this seed (ex1, ex2, ex4): print its fixture
+        /// and its solution.
+        #[arg(long, conflicts_with = "fixture")]
+        variant: Option<u64>,
     },
 }
 
@@ -95,6 +99,51 @@ enum Exercise {
     Ex2,
     Ex3,
     Ex4,
+}
+
+/// TOML with floats rounded to 12 significant digits (`0.6` instead of `0.6000000000000001`).
+fn tidy_toml<T: serde::Serialize>(value: &T) -> Result<String, String> {
+    fn tidy(v: serde_json::Value) -> serde_json::Value {
+        use serde_json::Value as J;
+        match v {
+            J::Number(n) if n.is_f64() => serde_json::json!(oracle::exam::answers::round_sig(n.as_f64().unwrap_or(0.0), 12)),
+            J::Array(a) => J::Array(a.into_iter().map(tidy).collect()),
+            J::Object(o) => J::Object(o.into_iter().map(|(k, x)| (k, tidy(x))).collect()),
+            other => other,
+        }
+    }
+    let json = tidy(serde_json::to_value(value).map_err(|e| e.to_string())?);
+    let table: toml::Value = serde_json::from_value(json).map_err(|e| e.to_string())?;
+    toml::to_string(&table).map_err(|e| e.to_string())
+}
+
+/// A random well-posed variant: its fixture (TOML) and its solution.
+fn variant(exercise: Exercise, seed: u64, json: bool) -> Result<String, String> {
+    use properties::variants;
+    let (fixture, answers) = match exercise {
+        Exercise::Ex1 => {
+            let f = variants::ex1(seed)?;
+            let s = ex1::solve(&f).map_err(|e| e.to_string())?;
+            (tidy_toml(&f)?, s.answers())
+        }
+        Exercise::Ex2 => {
+            let f = variants::ex2(seed)?;
+            let s = ex2::solve(&f).map_err(|e| e.to_string())?;
+            (tidy_toml(&f)?, s.answers())
+        }
+        Exercise::Ex4 => {
+            let f = variants::ex4(seed)?;
+            let s = ex4::solve(&f).map_err(|e| e.to_string())?;
+            let raw: toml::Value = toml::from_str(&f.to_toml()).map_err(|e| e.to_string())?;
+            (tidy_toml(&raw)?, s.answers())
+        }
+        Exercise::Ex3 => return Err("variants exist for ex1, ex2 and ex4 (Exercise 3 takes any robot file: --fixture)".into()),
+    };
+    Ok(if json {
+        serde_json::to_string_pretty(&serde_json::json!({ "seed": seed, "fixture": fixture, "answers": answers.to_json() })).expect("serialises")
+    } else {
+        format!("# variant {seed}: fixture\n\n{fixture}\n# solution\n\n{}", answers.to_text())
+    })
 }
 
 fn read(path: &std::path::Path) -> Result<String, String> {
@@ -149,7 +198,8 @@ fn run(cli: Cli) -> Result<String, String> {
     let (exercise, fixture, json) = match cli.command {
         None => return grade(Bundled::Student, None, None, None),
         Some(Command::Grade { submission, results, seed, points }) => return grade(submission, results, seed, points),
-        Some(Command::Exam { exercise, fixture, json }) => (exercise, fixture, json),
+        Some(Command::Exam { exercise, fixture: _, json, variant: Some(seed) }) => return variant(exercise, seed, json),
+        Some(Command::Exam { exercise, fixture, json, variant: None }) => (exercise, fixture, json),
     };
     let (title, answers) = solve(exercise, fixture)?;
     Ok(if json { serde_json::to_string_pretty(&answers.to_json()).expect("answers serialise") } else { format!("{title}\n\n{}", answers.to_text()) })
@@ -158,7 +208,9 @@ fn run(cli: Cli) -> Result<String, String> {
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(out) => {
-            println!("{out}");
+            use std::io::Write;
+            // A closed pipe (`| head`) is not an error of ours.
+            let _ = writeln!(std::io::stdout().lock(), "{out}");
             ExitCode::SUCCESS
         }
         Err(e) => {

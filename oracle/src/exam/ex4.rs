@@ -22,7 +22,10 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Ex4File {
-    robot: PathBuf,
+    /// An Exercise-2 fixture whose `[parameters]` give the robot…
+    robot: Option<PathBuf>,
+    /// … or the parameters inline.
+    parameters: Option<Ex2Parameters>,
     margin: f64,
     moving: MovingState,
     rest: RestState,
@@ -63,11 +66,18 @@ impl Ex4Fixture {
         let what = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| OracleError::Parse { what: what.clone(), why: e.to_string() })?;
         let file: Ex4File = parse_toml(&what, &text)?;
-        let robot_path = path.parent().unwrap_or(Path::new(".")).join(&file.robot);
-        let robot_text = std::fs::read_to_string(&robot_path).map_err(|e| OracleError::Parse { what: robot_path.display().to_string(), why: e.to_string() })?;
-        let params: ParametersOnly = parse_toml(&robot_path.display().to_string(), &robot_text)?;
+        let parameters = match (&file.robot, file.parameters) {
+            (None, Some(p)) => p,
+            (Some(robot), None) => {
+                let robot_path = path.parent().unwrap_or(Path::new(".")).join(robot);
+                let robot_text = std::fs::read_to_string(&robot_path).map_err(|e| OracleError::Parse { what: robot_path.display().to_string(), why: e.to_string() })?;
+                let params: ParametersOnly = parse_toml(&robot_path.display().to_string(), &robot_text)?;
+                params.parameters
+            }
+            _ => return Err(OracleError::Parse { what, why: "give either `robot = \"ex2-fixture.toml\"` or a `[parameters]` table, not both".into() }),
+        };
         let f = Ex4Fixture {
-            parameters: params.parameters,
+            parameters,
             margin: file.margin,
             moving_q: file.moving.q.iter().map(|a| a.0).collect(),
             moving_dq: file.moving.dq,
@@ -79,6 +89,28 @@ impl Ex4Fixture {
 
     pub fn exam() -> Result<Self> {
         Self::read(&super::fixture::fixtures_dir().join("ex4.toml"))
+    }
+
+    /// The fixture as TOML, with the parameters inline.
+    pub fn to_toml(&self) -> String {
+        #[derive(serde::Serialize)]
+        struct Moving<'a> {
+            q: &'a [f64],
+            dq: &'a [f64],
+        }
+        #[derive(serde::Serialize)]
+        struct Rest<'a> {
+            q: &'a [f64],
+        }
+        #[derive(serde::Serialize)]
+        struct Out<'a> {
+            margin: f64,
+            parameters: &'a Ex2Parameters,
+            moving: Moving<'a>,
+            rest: Rest<'a>,
+        }
+        toml::to_string(&Out { margin: self.margin, parameters: &self.parameters, moving: Moving { q: &self.moving_q, dq: &self.moving_dq }, rest: Rest { q: &self.rest_q } })
+            .expect("plain data serialises")
     }
 
     pub fn validate(&self) -> Result<()> {

@@ -21,7 +21,7 @@ use serde::Deserialize;
 use std::f64::consts::PI;
 
 /// The data of Exercise 2 (see `fixtures/ex2.toml`).
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ex2Fixture {
     pub parameters: Ex2Parameters,
@@ -30,7 +30,7 @@ pub struct Ex2Fixture {
     pub tip_force: Ex2TipForce,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ex2State {
     pub q: Vec<Angle>,
@@ -38,13 +38,13 @@ pub struct Ex2State {
     pub ddq: Vec<f64>,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ex2Trajectory {
     pub times: Vec<Angle>,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ex2TipForce {
     pub q: Vec<Angle>,
