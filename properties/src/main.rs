@@ -34,6 +34,9 @@ enum Command {
         /// Points file (default: MIDTERM_POINTS or fixtures/points.toml).
         #[arg(long)]
         points: Option<PathBuf>,
+        /// Write an SVG drawing of every failing planar counterexample into this folder.
+        #[arg(long)]
+        figures: Option<PathBuf>,
     },
     /// Solve an exercise of the exam from its fixture (or another fixture of the same schema).
     Exam {
@@ -48,6 +51,9 @@ enum Command {
         /// and its solution.
         #[arg(long, conflicts_with = "fixture")]
         variant: Option<u64>,
+        /// Exercise 1: also draw the configuration (the exam's Figure 1) as SVG into FILE.
+        #[arg(long)]
+        svg: Option<PathBuf>,
     },
 }
 
@@ -59,7 +65,7 @@ enum Bundled {
     Oracle,
 }
 
-fn grade(submission: Bundled, results: Option<PathBuf>, seed: Option<u64>, points: Option<PathBuf>) -> Result<String, String> {
+fn grade(submission: Bundled, results: Option<PathBuf>, seed: Option<u64>, points: Option<PathBuf>, figures: Option<PathBuf>) -> Result<String, String> {
     use properties::grade::{self, Points, Settings, Shared};
     use std::io::IsTerminal;
     let points = match points {
@@ -86,6 +92,15 @@ fn grade(submission: Bundled, results: Option<PathBuf>, seed: Option<u64>, point
         }
     });
     let _ = std::panic::take_hook();
+    if let Some(dir) = figures {
+        std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        for r in report.results.iter() {
+            if let Some(svg) = &r.figure {
+                let path = dir.join(format!("{}.svg", r.name));
+                std::fs::write(&path, svg).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            }
+        }
+    }
     if let Some(path) = results {
         let json = serde_json::to_string_pretty(&report.to_gradescope()).expect("report serialises");
         std::fs::write(&path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
@@ -196,10 +211,22 @@ fn solve(exercise: Exercise, fixture: Option<PathBuf>) -> Result<(String, oracle
 fn run(cli: Cli) -> Result<String, String> {
     oracle::init();
     let (exercise, fixture, json) = match cli.command {
-        None => return grade(Bundled::Student, None, None, None),
-        Some(Command::Grade { submission, results, seed, points }) => return grade(submission, results, seed, points),
-        Some(Command::Exam { exercise, fixture: _, json, variant: Some(seed) }) => return variant(exercise, seed, json),
-        Some(Command::Exam { exercise, fixture, json, variant: None }) => (exercise, fixture, json),
+        None => return grade(Bundled::Student, None, None, None, None),
+        Some(Command::Grade { submission, results, seed, points, figures }) => return grade(submission, results, seed, points, figures),
+        Some(Command::Exam { exercise, fixture: _, json, variant: Some(seed), .. }) => return variant(exercise, seed, json),
+        Some(Command::Exam { exercise, fixture, json, variant: None, svg }) => {
+            if let Some(path) = svg {
+                let Exercise::Ex1 = exercise else { return Err("--svg draws Exercise 1 only".into()) };
+                let f = match &fixture {
+                    Some(p) => ex1::Ex1Fixture::from_toml(&p.display().to_string(), &read(p)?),
+                    None => ex1::Ex1Fixture::exam(),
+                }
+                .map_err(|e| e.to_string())?;
+                let svg = oracle::exam::figure::ex1_figure(&f).map_err(|e| e.to_string())?;
+                std::fs::write(&path, svg).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            }
+            (exercise, fixture, json)
+        }
     };
     let (title, answers) = solve(exercise, fixture)?;
     Ok(if json { serde_json::to_string_pretty(&answers.to_json()).expect("answers serialise") } else { format!("{title}\n\n{}", answers.to_text()) })

@@ -101,3 +101,19 @@ fn non_unique_closest_point_is_a_clear_error() {
     let tie = EXAM.replace("q0 = [0.0, \"pi/2\", \"-pi/2\"]", "q0 = [\"pi/2\", \"-pi/2\", \"-pi/2\"]").replace("center = [0.0, 2.0]", "center = [0.5, 0.5]");
     assert_clear_error(&tie, "not unique");
 }
+
+#[test]
+fn svg_draws_the_exam_figure() {
+    let path = std::env::temp_dir().join(format!("midterm-fig-{}.svg", std::process::id()));
+    let out = midterm(&["exam", "ex1", "--svg", path.to_str().unwrap()]);
+    assert!(out.status.success());
+    let svg = std::fs::read_to_string(&path).unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    for label in ["P_e", "P_m", "O_m", "v_e", "obstacle"] {
+        assert!(svg.contains(label), "the figure labels {label}");
+    }
+    // Three links: a polyline through four joints.
+    let polyline = svg.lines().find(|l| l.starts_with("<polyline")).unwrap();
+    assert_eq!(polyline.split("points=\"").nth(1).unwrap().split('"').next().unwrap().split(' ').count(), 4);
+}

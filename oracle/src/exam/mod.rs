@@ -5,6 +5,7 @@ pub mod ex1;
 pub mod ex2;
 pub mod ex3;
 pub mod ex4;
+pub mod figure;
 pub mod fixture;
 
 pub use answers::{Answers, Value};

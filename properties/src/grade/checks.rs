@@ -20,7 +20,7 @@ macro_rules! check {
             claim: $claim,
             kind: $kind,
             default_points: $points,
-            run: |s, settings| property(settings, $cases, $strategy, |c| $theorem(s, c)),
+            run: |s, settings| property(settings, $cases, $strategy, |c| $theorem(s, c), |c| super::run::Figure::figure(c, s)),
         }
     };
 }

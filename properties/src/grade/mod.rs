@@ -9,6 +9,7 @@
 //! [`crate::config::DEFAULT_SEED`]).
 
 pub mod checks;
+pub mod figures;
 pub mod frozen;
 pub mod points;
 pub mod report;
@@ -36,8 +37,9 @@ pub enum Kind {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Verdict {
     Passed,
-    /// The claim is false for the submission: the message and the shrunk input.
-    Failed { message: String, counterexample: Option<String> },
+    /// The claim is false for the submission: the message, the shrunk input and, for a
+    /// planar configuration, an SVG drawing of it.
+    Failed { message: String, counterexample: Option<String>, figure: Option<String> },
     /// A method the check needs is not implemented.
     NotImplemented { message: String },
     /// The check could not run (panic outside a case, time budget exceeded, …).

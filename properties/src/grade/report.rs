@@ -35,6 +35,8 @@ pub struct CheckResult {
     pub max_points: f64,
     pub message: String,
     pub counterexample: Option<String>,
+    /// SVG drawing of the failing planar configuration.
+    pub figure: Option<String>,
     pub duration: Duration,
     pub visibility: Visibility,
 }
@@ -42,11 +44,11 @@ pub struct CheckResult {
 impl CheckResult {
     pub fn new(check: &Check, verdict: Verdict, duration: Duration, points: &Points) -> Self {
         let max_points = points.points(check.name, check.default_points);
-        let (status, message, counterexample) = match verdict {
-            Verdict::Passed => (Status::Passed, String::new(), None),
-            Verdict::Failed { message, counterexample } => (Status::Failed, message, counterexample),
-            Verdict::NotImplemented { message } => (Status::NotImplemented, message, None),
-            Verdict::Errored(message) => (Status::Errored, message, None),
+        let (status, message, counterexample, figure) = match verdict {
+            Verdict::Passed => (Status::Passed, String::new(), None, None),
+            Verdict::Failed { message, counterexample, figure } => (Status::Failed, message, counterexample, figure),
+            Verdict::NotImplemented { message } => (Status::NotImplemented, message, None, None),
+            Verdict::Errored(message) => (Status::Errored, message, None, None),
         };
         CheckResult {
             name: check.name,
@@ -58,6 +60,7 @@ impl CheckResult {
             max_points,
             message,
             counterexample,
+            figure,
             duration,
             visibility: points.visibility(check.name),
         }

@@ -45,11 +45,12 @@ fn take_not_implemented() -> bool {
 
 /// Runs `check` on `cases` (scaled) cases of `strategy` with the settings' seed: the
 /// verdict, with the shrunk counterexample on failure.
-pub fn property<St, F>(settings: &Settings, cases: u32, strategy: St, check: F) -> Verdict
+pub fn property<St, F, D>(settings: &Settings, cases: u32, strategy: St, check: F, draw: D) -> Verdict
 where
     St: Strategy,
     St::Value: std::fmt::Debug,
     F: Fn(&St::Value) -> Result<(), TestCaseError>,
+    D: Fn(&St::Value) -> Option<String>,
 {
     take_not_implemented();
     let config = Config {
@@ -68,7 +69,7 @@ where
     match result {
         Ok(()) => Verdict::Passed,
         Err(TestError::Fail(why, _)) if not_implemented => Verdict::NotImplemented { message: why.to_string() },
-        Err(TestError::Fail(why, case)) => Verdict::Failed { message: why.to_string(), counterexample: Some(format!("{case:#?}")) },
+        Err(TestError::Fail(why, case)) => Verdict::Failed { message: why.to_string(), counterexample: Some(format!("{case:#?}")), figure: draw(&case) },
         Err(TestError::Abort(why)) => Verdict::Errored(format!("the check could not generate its cases: {why}")),
     }
 }
@@ -81,7 +82,15 @@ pub fn single(check: impl FnOnce() -> Result<(), TestCaseError>) -> Verdict {
     match result {
         Ok(()) => Verdict::Passed,
         Err(e) if not_implemented => Verdict::NotImplemented { message: e.to_string() },
-        Err(e) => Verdict::Failed { message: e.to_string(), counterexample: None },
+        Err(e) => Verdict::Failed { message: e.to_string(), counterexample: None, figure: None },
+    }
+}
+
+/// A drawing of a failing case (planar configurations), given the submission under test.
+pub trait Figure {
+    fn figure(&self, submission: &(dyn Submission + Send + Sync)) -> Option<String> {
+        let _ = submission;
+        None
     }
 }
 
