@@ -63,6 +63,8 @@ enum Bundled {
     Student,
     /// The oracle itself: 100 %.
     Oracle,
+    /// An independent correct implementation (other routes, another parametrization): 100 %.
+    Independent,
 }
 
 fn grade(submission: Bundled, results: Option<PathBuf>, seed: Option<u64>, points: Option<PathBuf>, figures: Option<PathBuf>) -> Result<String, String> {
@@ -79,6 +81,7 @@ fn grade(submission: Bundled, results: Option<PathBuf>, seed: Option<u64>, point
     let (name, sub): (&str, Shared) = match submission {
         Bundled::Student => ("typical student", std::sync::Arc::new(properties::submissions::student::TypicalStudent)),
         Bundled::Oracle => ("oracle", std::sync::Arc::new(properties::submissions::Oracle)),
+        Bundled::Independent => ("independent", std::sync::Arc::new(properties::submissions::Independent)),
     };
     // The submission's panics are reported as results; keep their noise off the terminal.
     std::panic::set_hook(Box::new(|_| {}));

@@ -25,14 +25,24 @@ fn every_mutant_is_caught_by_some_check() {
     assert!(survivors.is_empty(), "mutants that pass every check: {survivors:?}");
 }
 
-#[test]
-fn the_oracle_is_never_flagged_over_20_seeds() {
+fn never_flagged(name: &str, sub: Shared) {
     oracle::init();
-    let sub: Shared = Arc::new(Oracle);
     for seed in 1..=20 {
         let settings = Settings { seed, ..Settings::default() };
         if let Some((check, why)) = first_failure(&sub, &settings) {
-            panic!("seed {seed}: the oracle fails {check}:\n{why}");
+            panic!("seed {seed}: the correct implementation {name} fails {check}:\n{why}");
         }
     }
+}
+
+/// False-failure rate 0: the two correct implementations pass every check over 20 seeds at
+/// the default case counts.
+#[test]
+fn the_oracle_is_never_flagged_over_20_seeds() {
+    never_flagged("Oracle", Arc::new(Oracle));
+}
+
+#[test]
+fn the_independent_implementation_is_never_flagged_over_20_seeds() {
+    never_flagged("Independent", Arc::new(properties::submissions::Independent));
 }
