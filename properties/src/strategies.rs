@@ -13,6 +13,7 @@
 use faer::{Col, Mat};
 use oracle::chain::{Chain, DhLink, Joint};
 use oracle::clearance::{clearance, Obstacle};
+use oracle::dynamics::{RigidBody, Robot};
 use oracle::kinematics::{jacobian, point_jacobian, rows, LinkPoint};
 use oracle::redundancy::frobenius;
 use oracle::vec3::Vec3;
@@ -206,4 +207,180 @@ pub fn clearance_case() -> impl Strategy<Value = ClearanceCase> {
             let clr = clearance(&c.chain, &c.q, &c.obstacle).expect("valid case");
             clr.closest.distance >= 0.05 && tie_gap(c) >= TIE_MARGIN
         })
+}
+
+// ---------------------------------------------------------------------------------------
+// Random robots for the dynamics theorems.
+//
+// Bounds (SI units), all drawn as integers and scaled:
+// - chains: [`spatial_chain`] with 1 to 7 joints (revolute with probability 4/5);
+// - bodies: mass in [0.5, 5] kg (steps of 0.5 kg); centre of mass in [−0.3, 0.3]³ m (cm);
+//   barycentric inertia `R diag(I₁, I₂, I₃) Rᵀ` of a homogeneous box with sides in
+//   [0.05, 0.5] m (cm), so `I_a + I_b − I_c = m s_c²/6 > 0` (triangle inequality strict)
+//   and every principal moment is `≥ m (0.05² + 0.05²)/12 ≈ 2·10⁻⁴ kg·m²`; `R = R_z R_y R_x`
+//   of three whole-degree angles;
+// - gravity: `[0, 0, −9.81]` or any vector in [−10, 10]³ m/s² (steps of 0.1);
+// - state: `q` as in [`configuration`], `q̇ ∈ [−2, 2]ⁿ`, `q̈ ∈ [−5, 5]ⁿ` (steps of 0.1,
+//   rad or m per second and per second²);
+// - wrench: force in [−20, 20]³ N (steps of 0.5), moment in [−5, 5]³ N·m (steps of 0.1).
+//
+// Shrinking drops joints and moves each number towards zero or its smallest magnitude:
+// towards few joints with short DH rows, light bodies (0.5 kg, centre of mass at the frame
+// origin, 5 cm cubes aligned with the frame), vertical gravity and the rest state.
+// ---------------------------------------------------------------------------------------
+
+/// The standard gravity of the exam, base frame.
+pub const VERTICAL_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
+
+/// `R_z(z) R_y(y) R_x(x)`.
+fn rotation_zyx(z: f64, y: f64, x: f64) -> [[f64; 3]; 3] {
+    let (sz, cz) = z.sin_cos();
+    let (sy, cy) = y.sin_cos();
+    let (sx, cx) = x.sin_cos();
+    [
+        [cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx],
+        [sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx],
+        [-sy, cy * sx, cy * cx],
+    ]
+}
+
+/// The barycentric inertia `R diag(d) Rᵀ`, exactly symmetric (upper triangle mirrored).
+fn rotated_inertia(r: &[[f64; 3]; 3], d: [f64; 3]) -> [[f64; 3]; 3] {
+    let mut out = [[0.0; 3]; 3];
+    for j in 0..3 {
+        for k in j..3 {
+            let x: f64 = (0..3).map(|l| r[j][l] * d[l] * r[k][l]).sum();
+            out[j][k] = x;
+            out[k][j] = x;
+        }
+    }
+    out
+}
+
+/// A physically valid rigid body: a homogeneous box of random mass, sides and orientation
+/// with its centre of mass anywhere in [−0.3, 0.3]³ m of its frame (bounds above).
+pub fn rigid_body() -> impl Strategy<Value = RigidBody> + Clone {
+    let cm = scaled(-30..=30, 0.01);
+    let side = scaled(5..=50, 0.01);
+    let angle = degrees(-180..=180);
+    (
+        scaled(1..=10, 0.5),
+        [cm.clone(), cm.clone(), cm],
+        [side.clone(), side.clone(), side],
+        [angle.clone(), angle.clone(), angle],
+    )
+        .prop_map(|(mass, com, [a, b, c], [z, y, x])| {
+            let box_moments = [mass * (b * b + c * c) / 12.0, mass * (a * a + c * c) / 12.0, mass * (a * a + b * b) / 12.0];
+            RigidBody { mass, com, inertia: rotated_inertia(&rotation_zyx(z, y, x), box_moments) }
+        })
+}
+
+/// Gravity: [`VERTICAL_GRAVITY`] or any vector in [−10, 10]³ m/s² (steps of 0.1).
+pub fn gravity() -> impl Strategy<Value = [f64; 3]> + Clone {
+    let component = scaled(-100..=100, 0.1);
+    prop_oneof![Just(VERTICAL_GRAVITY), [component.clone(), component.clone(), component]]
+}
+
+/// An end-effector wrench `(f_e, μ_e)`: force in [−20, 20]³ N (steps of 0.5), moment in
+/// [−5, 5]³ N·m (steps of 0.1).
+pub fn wrench() -> impl Strategy<Value = [f64; 6]> + Clone {
+    let (f, m) = (scaled(-40..=40, 0.5), scaled(-50..=50, 0.1));
+    [f.clone(), f.clone(), f, m.clone(), m.clone(), m]
+}
+
+/// A random robot (1–7 joints, physically valid bodies, gravity) at a random state, with a
+/// random end-effector wrench; bounds in the section comment above.
+#[derive(Clone, Debug)]
+pub struct RobotCase {
+    pub robot: Robot,
+    pub q: Vec<f64>,
+    /// `q̇ ∈ [−2, 2]ⁿ`.
+    pub dq: Vec<f64>,
+    /// `q̈ ∈ [−5, 5]ⁿ`.
+    pub ddq: Vec<f64>,
+    /// `F_e = (f_e, μ_e)`, base frame, moment about `O_n` (the contract's convention).
+    pub wrench: [f64; 6],
+}
+
+/// What is drawn for one joint: its DH row (the distribution of [`spatial_chain`]), its
+/// body, both candidates for `q_i` (whole degrees if revolute, [−0.5, 0.5] m if prismatic,
+/// as in [`configuration`]), `q̇_i` and `q̈_i`. One vector of these per robot (no flat map)
+/// lets shrinking drop joints and simplify each joint independently.
+type JointDraw = (DhLink, RigidBody, f64, f64, f64, f64);
+
+fn joint_draw() -> impl Strategy<Value = JointDraw> + Clone {
+    let link = spatial_chain(1..=1).prop_map(|c| c.links()[0]);
+    (link, rigid_body(), degrees(-180..=180), scaled(-5..=5, 0.1), scaled(-20..=20, 0.1), scaled(-50..=50, 0.1))
+}
+
+fn assemble(joints: &[JointDraw], g: [f64; 3], wrench: [f64; 6]) -> RobotCase {
+    let chain = Chain::new(joints.iter().map(|j| j.0).collect()).expect("finite DH rows");
+    let bodies = joints.iter().map(|j| j.1).collect();
+    let q = joints
+        .iter()
+        .map(|j| match j.0.joint {
+            Joint::Revolute => j.2,
+            Joint::Prismatic => j.3,
+        })
+        .collect();
+    RobotCase {
+        robot: Robot::new(chain, bodies, g).expect("box bodies are physically valid"),
+        q,
+        dq: joints.iter().map(|j| j.4).collect(),
+        ddq: joints.iter().map(|j| j.5).collect(),
+        wrench,
+    }
+}
+
+pub fn robot_case() -> impl Strategy<Value = RobotCase> {
+    (prop::collection::vec(joint_draw(), 1..=7), gravity(), wrench()).prop_map(|(joints, g, w)| assemble(&joints, g, w))
+}
+
+/// A smooth joint effort `τ(t) = G a(t)`, `a_i(t) = k_i sin(ω_i t + φ_i)`: accelerations
+/// `a(t)` shaped by a constant gain `G` (n×n).
+#[derive(Clone, Debug)]
+pub struct SmoothTorque {
+    /// `G`, by rows.
+    pub gain: Vec<Vec<f64>>,
+    /// `k_i` (rad/s² or m/s²).
+    pub amplitude: Vec<f64>,
+    /// `ω_i` (rad/s).
+    pub frequency: Vec<f64>,
+    /// `φ_i` (rad).
+    pub phase: Vec<f64>,
+}
+
+impl SmoothTorque {
+    /// `τ(t)`.
+    pub fn at(&self, t: f64) -> Vec<f64> {
+        let a: Vec<f64> = (0..self.amplitude.len()).map(|i| self.amplitude[i] * (self.frequency[i] * t + self.phase[i]).sin()).collect();
+        self.gain.iter().map(|row| row.iter().zip(&a).map(|(g, a)| g * a).sum()).collect()
+    }
+}
+
+/// A robot, its initial state (`q`, `q̇` of the case) and a smooth effort with gain
+/// `G = M(q₀)` (the oracle's), so that it causes accelerations of order `k` on every robot
+/// however its inertia is distributed: `k_i ∈ [−2, 2]` (steps of 0.1), `ω_i ∈ [1, 10]` rad/s
+/// (integers), `φ_i` whole degrees.
+#[derive(Clone, Debug)]
+pub struct EnergyCase {
+    pub case: RobotCase,
+    pub torque: SmoothTorque,
+}
+
+pub fn energy_case() -> impl Strategy<Value = EnergyCase> {
+    let torque = (scaled(-20..=20, 0.1), scaled(1..=10, 1.0), degrees(-180..=180));
+    (prop::collection::vec((joint_draw(), torque), 1..=7), gravity(), wrench()).prop_map(|(joints, g, w)| {
+        let draws: Vec<JointDraw> = joints.iter().map(|j| j.0).collect();
+        let case = assemble(&draws, g, w);
+        let n = case.robot.dof();
+        let m = oracle::dynamics::inertia_matrix(&case.robot, &case.q).expect("valid case");
+        let torque = SmoothTorque {
+            gain: (0..n).map(|i| (0..n).map(|j| m[(i, j)]).collect()).collect(),
+            amplitude: joints.iter().map(|j| j.1 .0).collect(),
+            frequency: joints.iter().map(|j| j.1 .1).collect(),
+            phase: joints.iter().map(|j| j.1 .2).collect(),
+        };
+        EnergyCase { case, torque }
+    })
 }
