@@ -6,6 +6,7 @@
 //! [`TestCaseError`]: proptest::test_runner::TestCaseError
 
 pub mod clearance;
+pub mod dynamics;
 pub mod redundancy;
 
 use crate::contract::Answer;
