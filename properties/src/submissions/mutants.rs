@@ -3,10 +3,11 @@
 //! fail would be a defect.
 
 use super::Oracle;
-use crate::contract::{Answer, ClearanceAnswer, Redundancy, Unavailable};
+use crate::contract::{Answer, ClearanceAnswer, Dynamics, Redundancy, Unavailable};
 use faer::{Col, Mat, MatRef};
-use oracle::chain::Chain;
+use oracle::chain::{Chain, Joint};
 use oracle::clearance::{clearance, Obstacle};
+use oracle::dynamics::{RigidBody, Robot};
 use oracle::kinematics::{forward_kinematics, jacobian, LinkPoint};
 use oracle::vec3::Vec3;
 
@@ -131,5 +132,155 @@ impl Redundancy for RedundancyMutant {
             _ => {}
         }
         Ok(answer)
+    }
+}
+
+/// A mistake in the dynamic model. Each variant delegates everything it does not get wrong
+/// to the [`Oracle`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DynamicsMutant {
+    /// The velocity terms with the wrong sign, consistently: `c → −c` and `S → −S`
+    /// (so `S q̇ = c` still holds).
+    CoriolisSignFlipped,
+    /// Centres of mass at the frame origins (`com = 0`), same inertia about the centre of
+    /// mass: the offsets `ⁱr_ci` dropped everywhere (NE, M, c, g, S, energy).
+    ComOffsetDropped,
+    /// The end-effector wrench taken as expressed in frame `n` instead of the base frame
+    /// (force and moment not rotated by `ⁿR₀`).
+    WrenchInEndEffectorFrame,
+    /// The wrench moment taken about the base origin instead of `O_n`.
+    WrenchMomentAboutBaseOrigin,
+    /// Gravity with the wrong sign in Newton–Euler (`a₀ = +g`), hence in `g(q)`; the
+    /// potential energy is the correct one.
+    GravitySignFlipped,
+    /// The gravity switch ignored: `NE₀` still includes gravity.
+    GravitySwitchIgnored,
+    /// A factorization with `S q̇ = c` that is not Christoffel's: `S' = Ṁ − ½ Dᵀ` with
+    /// `D = ∂(M q̇)/∂q`, i.e. `D_ik = Σ_j ∂M_ij/∂q_k q̇_j` (`S' q̇ = Ṁ q̇ − ½ ∂(q̇ᵀMq̇)/∂q = c`).
+    NonChristoffelFactorization,
+    /// `M` with its off-diagonal entries dropped (the energy is the correct one).
+    DiagonalInertiaMatrix,
+    /// Prismatic columns of the Jacobian computed like revolute ones, `(z × (p_n − p_j); z)`
+    /// instead of `(z; 0)`.
+    PrismaticJacobianAsRevolute,
+}
+
+impl DynamicsMutant {
+    pub const ALL: [DynamicsMutant; 9] = [
+        DynamicsMutant::CoriolisSignFlipped,
+        DynamicsMutant::ComOffsetDropped,
+        DynamicsMutant::WrenchInEndEffectorFrame,
+        DynamicsMutant::WrenchMomentAboutBaseOrigin,
+        DynamicsMutant::GravitySignFlipped,
+        DynamicsMutant::GravitySwitchIgnored,
+        DynamicsMutant::NonChristoffelFactorization,
+        DynamicsMutant::DiagonalInertiaMatrix,
+        DynamicsMutant::PrismaticJacobianAsRevolute,
+    ];
+
+    /// The robot this mutant effectively models (for the mistakes in the robot's data).
+    fn model(&self, robot: &Robot) -> Answer<Robot> {
+        match self {
+            DynamicsMutant::ComOffsetDropped => {
+                let bodies = robot.bodies().iter().map(|b| RigidBody { com: [0.0; 3], ..*b }).collect();
+                Ok(Robot::new(robot.chain().clone(), bodies, robot.gravity())?)
+            }
+            DynamicsMutant::GravitySignFlipped => Ok(Robot::new(robot.chain().clone(), robot.bodies().to_vec(), robot.gravity().map(|g| -g))?),
+            _ => Ok(robot.clone()),
+        }
+    }
+
+    /// The wrench the oracle must be given to reproduce this mutant's handling of `w`.
+    fn effective_wrench(&self, robot: &Robot, q: &[f64], w: [f64; 6]) -> Answer<[f64; 6]> {
+        let (f, mu) = (Vec3([w[0], w[1], w[2]]), Vec3([w[3], w[4], w[5]]));
+        let tip = || -> Answer<oracle::kinematics::Pose<f64>> { Ok(forward_kinematics(robot.chain(), q)?[robot.dof()]) };
+        let (f, mu) = match self {
+            // (f, μ) read as frame-n components: in the base frame they are ⁰Rₙ f, ⁰Rₙ μ.
+            DynamicsMutant::WrenchInEndEffectorFrame => {
+                let pose = tip()?;
+                (pose.rot * f, pose.rot * mu)
+            }
+            // μ read as a moment about O₀: about O_n it is μ + (O₀ − O_n) × f.
+            DynamicsMutant::WrenchMomentAboutBaseOrigin => (f, mu - tip()?.pos.cross(f)),
+            _ => (f, mu),
+        };
+        Ok([f[0], f[1], f[2], mu[0], mu[1], mu[2]])
+    }
+}
+
+impl Dynamics for DynamicsMutant {
+    fn inverse_dynamics(&self, robot: &Robot, q: &[f64], dq: &[f64], ddq: &[f64], gravity: bool, wrench: Option<[f64; 6]>) -> Answer<Vec<f64>> {
+        let model = self.model(robot)?;
+        let gravity = gravity || *self == DynamicsMutant::GravitySwitchIgnored;
+        let wrench = wrench.map(|w| self.effective_wrench(robot, q, w)).transpose()?;
+        let tau = Oracle.inverse_dynamics(&model, q, dq, ddq, gravity, wrench)?;
+        if *self == DynamicsMutant::CoriolisSignFlipped {
+            // NE with the velocity terms subtracted instead of added: NE − 2c.
+            let c = Oracle.velocity_terms(robot, q, dq)?;
+            return Ok(tau.iter().zip(c).map(|(t, c)| t - 2.0 * c).collect());
+        }
+        Ok(tau)
+    }
+
+    fn inertia_matrix(&self, robot: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
+        let m = Oracle.inertia_matrix(&self.model(robot)?, q)?;
+        match self {
+            DynamicsMutant::DiagonalInertiaMatrix => Ok(Mat::from_fn(m.nrows(), m.ncols(), |i, j| if i == j { m[(i, j)] } else { 0.0 })),
+            _ => Ok(m),
+        }
+    }
+
+    fn velocity_terms(&self, robot: &Robot, q: &[f64], dq: &[f64]) -> Answer<Vec<f64>> {
+        let c = Oracle.velocity_terms(&self.model(robot)?, q, dq)?;
+        match self {
+            DynamicsMutant::CoriolisSignFlipped => Ok(c.iter().map(|x| -x).collect()),
+            _ => Ok(c),
+        }
+    }
+
+    fn gravity_terms(&self, robot: &Robot, q: &[f64]) -> Answer<Vec<f64>> {
+        Oracle.gravity_terms(&self.model(robot)?, q)
+    }
+
+    fn factorization(&self, robot: &Robot, q: &[f64], dq: &[f64]) -> Answer<Mat<f64>> {
+        let model = self.model(robot)?;
+        match self {
+            DynamicsMutant::CoriolisSignFlipped => Ok(Oracle.factorization(&model, q, dq)? * faer::Scale(-1.0)),
+            DynamicsMutant::NonChristoffelFactorization => {
+                let n = model.dof();
+                let mdot = oracle::dynamics::inertia_matrix_rate(&model, q, dq)?;
+                let partials = oracle::dynamics::inertia_matrix_partials(&model, q)?;
+                // D_ik = Σ_j ∂M_ij/∂q_k q̇_j; S' = Ṁ − ½ Dᵀ.
+                let d = Mat::from_fn(n, n, |i, k| (0..n).map(|j| partials[k][(i, j)] * dq[j]).sum::<f64>());
+                Ok(Mat::from_fn(n, n, |i, j| mdot[(i, j)] - 0.5 * d[(j, i)]))
+            }
+            _ => Oracle.factorization(&model, q, dq),
+        }
+    }
+
+    fn jacobian(&self, robot: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
+        let mut j = Oracle.jacobian(robot, q)?;
+        if *self == DynamicsMutant::PrismaticJacobianAsRevolute {
+            let frames = forward_kinematics(robot.chain(), q)?;
+            let tip = frames[robot.dof()].pos;
+            for (k, link) in robot.chain().links().iter().enumerate() {
+                if link.joint == Joint::Prismatic {
+                    let z = frames[k].z();
+                    let lin = z.cross(tip - frames[k].pos);
+                    for r in 0..3 {
+                        j[(r, k)] = lin[r];
+                        j[(r + 3, k)] = z[r];
+                    }
+                }
+            }
+        }
+        Ok(j)
+    }
+
+    fn energy(&self, robot: &Robot, q: &[f64], dq: &[f64]) -> Answer<(f64, f64)> {
+        match self {
+            DynamicsMutant::ComOffsetDropped => Oracle.energy(&self.model(robot)?, q, dq),
+            _ => Oracle.energy(robot, q, dq),
+        }
     }
 }
