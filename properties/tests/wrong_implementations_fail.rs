@@ -107,3 +107,134 @@ fn every_mutant_is_rejected_by_some_theorem() {
         assert!(covered.contains(&m), "{m:?} has no test showing a theorem rejects it");
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// Dynamics: each mutant of `DynamicsMutant` is rejected by a named theorem.
+// ---------------------------------------------------------------------------------------
+
+use properties::strategies::{energy_case, robot_case, RobotCase};
+use properties::submissions::mutants::DynamicsMutant as D;
+use properties::theorems::dynamics;
+
+fn assert_dynamics_rejected(theorem: &str, mutant: D, found: Result<Option<String>, String>) {
+    match found {
+        Ok(Some(counterexample)) => eprintln!("{theorem} rejects {mutant:?}:\n{counterexample}\n"),
+        Ok(None) => panic!("{theorem} accepted the wrong implementation {mutant:?} on {CASES} cases"),
+        Err(abort) => panic!("{theorem} could not run against {mutant:?}: {abort}"),
+    }
+}
+
+/// A theorem over robot cases, for a mutant.
+type DynamicsTheorem = fn(&D, &RobotCase) -> Result<(), proptest::test_runner::TestCaseError>;
+
+fn reject_all(theorem: &str, check: DynamicsTheorem, mutants: &[D]) {
+    for &m in mutants {
+        assert_dynamics_rejected(theorem, m, falsify(robot_case(), CASES, |c| check(&m, c)));
+    }
+}
+
+#[test]
+fn skew_symmetry_rejects_flipped_coriolis_and_non_christoffel_factorization() {
+    reject_all("mdot_minus_two_s_is_skew_symmetric", dynamics::mdot_minus_two_s_is_skew_symmetric, &[D::CoriolisSignFlipped, D::NonChristoffelFactorization, D::DiagonalInertiaMatrix]);
+}
+
+/// The exam's point: `S q̇ = c` does not make `S` the Christoffel factorization. The
+/// mutant's `S' = Ṁ − ½ (∂(M q̇)/∂q)ᵀ` reproduces `c` on every case, yet `Ṁ − 2S'` is not
+/// skew-symmetric.
+#[test]
+fn non_christoffel_factorization_reproduces_c_but_fails_skew_symmetry() {
+    let m = D::NonChristoffelFactorization;
+    let reproduces = falsify(robot_case(), CASES, |c| dynamics::factorization_reproduces_velocity_terms(&m, c));
+    assert_eq!(reproduces, Ok(None), "S' q̇ = c must hold for {m:?}");
+    assert_dynamics_rejected("mdot_minus_two_s_is_skew_symmetric", m, falsify(robot_case(), CASES, |c| dynamics::mdot_minus_two_s_is_skew_symmetric(&m, c)));
+}
+
+#[test]
+fn newton_euler_model_rejects_com_free_and_diagonal_inertia_inconsistencies() {
+    // NE delegates to the oracle while M is diagonal: NE ≠ M q̈ + c + g.
+    reject_all("newton_euler_equals_model_terms", dynamics::newton_euler_equals_model_terms, &[D::DiagonalInertiaMatrix]);
+}
+
+#[test]
+fn rest_without_gravity_rejects_ignored_gravity_switch() {
+    reject_all("newton_euler_at_rest_without_gravity_is_zero", dynamics::newton_euler_at_rest_without_gravity_is_zero, &[D::GravitySwitchIgnored]);
+}
+
+#[test]
+fn static_wrench_rejects_wrong_frame_wrong_point_and_wrong_prismatic_columns() {
+    reject_all(
+        "static_wrench_is_jacobian_transpose",
+        dynamics::static_wrench_is_jacobian_transpose,
+        &[D::WrenchInEndEffectorFrame, D::WrenchMomentAboutBaseOrigin, D::PrismaticJacobianAsRevolute],
+    );
+}
+
+#[test]
+fn potential_gradient_rejects_flipped_gravity() {
+    reject_all("gravity_terms_are_potential_gradient", dynamics::gravity_terms_are_potential_gradient, &[D::GravitySignFlipped]);
+}
+
+#[test]
+fn quadratic_kinetic_energy_rejects_diagonal_inertia() {
+    reject_all("kinetic_energy_is_quadratic_form", dynamics::kinetic_energy_is_quadratic_form, &[D::DiagonalInertiaMatrix]);
+}
+
+#[test]
+fn differential_checks_reject_data_and_convention_mistakes() {
+    reject_all(
+        "inverse_dynamics_matches_oracle",
+        dynamics::inverse_dynamics_matches_oracle,
+        &[D::CoriolisSignFlipped, D::ComOffsetDropped, D::WrenchInEndEffectorFrame, D::WrenchMomentAboutBaseOrigin, D::GravitySignFlipped],
+    );
+    reject_all("inertia_matrix_matches_oracle", dynamics::inertia_matrix_matches_oracle, &[D::ComOffsetDropped, D::DiagonalInertiaMatrix]);
+    reject_all("gravity_terms_match_oracle", dynamics::gravity_terms_match_oracle, &[D::ComOffsetDropped, D::GravitySignFlipped]);
+    reject_all("jacobian_matches_oracle", dynamics::jacobian_matches_oracle, &[D::PrismaticJacobianAsRevolute]);
+}
+
+/// The COM-free model is self-consistent (it is the exact model of another robot): every
+/// self-consistency theorem accepts it, only the comparison with the oracle rejects it.
+#[test]
+fn com_free_model_is_self_consistent() {
+    let m = D::ComOffsetDropped;
+    for (name, check) in [
+        ("newton_euler_equals_model_terms", dynamics::newton_euler_equals_model_terms as DynamicsTheorem),
+        ("mdot_minus_two_s_is_skew_symmetric", dynamics::mdot_minus_two_s_is_skew_symmetric),
+        ("gravity_terms_are_potential_gradient", dynamics::gravity_terms_are_potential_gradient),
+        ("kinetic_energy_is_quadratic_form", dynamics::kinetic_energy_is_quadratic_form),
+    ] {
+        assert_eq!(falsify(robot_case(), CASES, |c| check(&m, c)), Ok(None), "{name} must accept the self-consistent {m:?}");
+    }
+}
+
+#[test]
+fn energy_balance_rejects_inconsistent_models() {
+    for m in [D::CoriolisSignFlipped, D::GravitySignFlipped, D::DiagonalInertiaMatrix] {
+        assert_dynamics_rejected("energy_balance_along_simulated_motion", m, falsify(energy_case(), 64, |c| dynamics::energy_balance_along_simulated_motion(&m, c)));
+    }
+    for m in [D::CoriolisSignFlipped, D::GravitySignFlipped] {
+        assert_dynamics_rejected("energy_conserved_in_free_motion", m, falsify(robot_case(), 64, |c| dynamics::energy_conserved_in_free_motion(&m, c)));
+    }
+}
+
+/// The theorem that rejects each mutant (exhaustive: a new mutant needs an entry).
+fn killer(m: D) -> (&'static str, DynamicsTheorem) {
+    match m {
+        D::CoriolisSignFlipped => ("mdot_minus_two_s_is_skew_symmetric", dynamics::mdot_minus_two_s_is_skew_symmetric),
+        D::ComOffsetDropped => ("inertia_matrix_matches_oracle", dynamics::inertia_matrix_matches_oracle),
+        D::WrenchInEndEffectorFrame => ("static_wrench_is_jacobian_transpose", dynamics::static_wrench_is_jacobian_transpose),
+        D::WrenchMomentAboutBaseOrigin => ("static_wrench_is_jacobian_transpose", dynamics::static_wrench_is_jacobian_transpose),
+        D::GravitySignFlipped => ("gravity_terms_are_potential_gradient", dynamics::gravity_terms_are_potential_gradient),
+        D::GravitySwitchIgnored => ("newton_euler_at_rest_without_gravity_is_zero", dynamics::newton_euler_at_rest_without_gravity_is_zero),
+        D::NonChristoffelFactorization => ("mdot_minus_two_s_is_skew_symmetric", dynamics::mdot_minus_two_s_is_skew_symmetric),
+        D::DiagonalInertiaMatrix => ("newton_euler_equals_model_terms", dynamics::newton_euler_equals_model_terms),
+        D::PrismaticJacobianAsRevolute => ("jacobian_matches_oracle", dynamics::jacobian_matches_oracle),
+    }
+}
+
+#[test]
+fn every_dynamics_mutant_is_rejected() {
+    for m in D::ALL {
+        let (name, check) = killer(m);
+        assert_dynamics_rejected(name, m, falsify(robot_case(), CASES, |c| check(&m, c)));
+    }
+}

@@ -1,0 +1,102 @@
+//! Every dynamics theorem holds for the oracle (fixed seed; see `properties::config`).
+//! The case counts keep the whole file under 20 s in the test profile.
+
+use proptest::prelude::*;
+use properties::config;
+use properties::strategies::{energy_case, robot_case};
+use properties::submissions::Oracle;
+use properties::theorems::dynamics;
+
+proptest! {
+    #![proptest_config(config::theorem(256))]
+
+    #[test]
+    fn inertia_matrix_symmetric_positive_definite(c in robot_case()) {
+        dynamics::inertia_matrix_symmetric_positive_definite(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn factorization_reproduces_velocity_terms(c in robot_case()) {
+        dynamics::factorization_reproduces_velocity_terms(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn mdot_minus_two_s_is_skew_symmetric(c in robot_case()) {
+        dynamics::mdot_minus_two_s_is_skew_symmetric(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn newton_euler_equals_model_terms(c in robot_case()) {
+        dynamics::newton_euler_equals_model_terms(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn newton_euler_at_rest_without_gravity_is_zero(c in robot_case()) {
+        dynamics::newton_euler_at_rest_without_gravity_is_zero(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn static_wrench_is_jacobian_transpose(c in robot_case()) {
+        dynamics::static_wrench_is_jacobian_transpose(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn gravity_terms_are_potential_gradient(c in robot_case()) {
+        dynamics::gravity_terms_are_potential_gradient(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn kinetic_energy_is_quadratic_form(c in robot_case()) {
+        dynamics::kinetic_energy_is_quadratic_form(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn inverse_dynamics_matches_oracle(c in robot_case()) {
+        dynamics::inverse_dynamics_matches_oracle(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn inertia_matrix_matches_oracle(c in robot_case()) {
+        dynamics::inertia_matrix_matches_oracle(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn gravity_terms_match_oracle(c in robot_case()) {
+        dynamics::gravity_terms_match_oracle(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn jacobian_matches_oracle(c in robot_case()) {
+        dynamics::jacobian_matches_oracle(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn regressor_times_parameters_is_newton_euler(c in robot_case()) {
+        dynamics::regressor_times_parameters_is_newton_euler(&c)?;
+    }
+}
+
+proptest! {
+    // Each case integrates 100 RK4 steps or stacks and decomposes a regressor.
+    #![proptest_config(config::theorem(48))]
+
+    #[test]
+    fn energy_balance_along_simulated_motion(c in energy_case()) {
+        dynamics::energy_balance_along_simulated_motion(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn energy_conserved_in_free_motion(c in robot_case()) {
+        dynamics::energy_conserved_in_free_motion(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn base_parameters_reproduce_newton_euler(c in robot_case()) {
+        dynamics::base_parameters_reproduce_newton_euler(&c)?;
+    }
+
+    #[test]
+    fn base_parameter_count_is_regressor_rank(c in robot_case()) {
+        dynamics::base_parameter_count_is_regressor_rank(&c)?;
+    }
+}
