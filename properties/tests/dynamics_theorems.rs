@@ -1,5 +1,7 @@
 //! Every dynamics theorem holds for the oracle (fixed seed; see `properties::config`).
-//! The case counts keep the whole file under 20 s in the test profile.
+//! The case counts keep the whole file under 20 s in the test profile (about 10 s of
+//! work on one core: 16 × 1024 cheap cases ≈ 1 s, 3 × 192 simulations of 800 RK4 steps
+//! ≈ 7 s, 2 × 384 stacked regressors ≈ 2 s).
 
 use proptest::prelude::*;
 use properties::config;
@@ -8,7 +10,7 @@ use properties::submissions::Oracle;
 use properties::theorems::dynamics;
 
 proptest! {
-    #![proptest_config(config::theorem(256))]
+    #![proptest_config(config::theorem(1024))]
 
     #[test]
     fn inertia_matrix_symmetric_positive_definite(c in robot_case()) {
@@ -23,6 +25,21 @@ proptest! {
     #[test]
     fn mdot_minus_two_s_is_skew_symmetric(c in robot_case()) {
         dynamics::mdot_minus_two_s_is_skew_symmetric(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn factorization_is_christoffel(c in robot_case()) {
+        dynamics::factorization_is_christoffel(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn wrench_adds_jacobian_transpose_in_motion(c in robot_case()) {
+        dynamics::wrench_adds_jacobian_transpose_in_motion(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn forward_dynamics_inverts_newton_euler(c in robot_case()) {
+        dynamics::forward_dynamics_inverts_newton_euler(&c)?;
     }
 
     #[test]
@@ -77,8 +94,8 @@ proptest! {
 }
 
 proptest! {
-    // Each case integrates 100 RK4 steps or stacks and decomposes a regressor.
-    #![proptest_config(config::theorem(48))]
+    // Each case integrates 800 RK4 steps of the model (≈ 13 ms).
+    #![proptest_config(config::theorem(192))]
 
     #[test]
     fn energy_balance_along_simulated_motion(c in energy_case()) {
@@ -89,6 +106,16 @@ proptest! {
     fn energy_conserved_in_free_motion(c in robot_case()) {
         dynamics::energy_conserved_in_free_motion(&Oracle, &c)?;
     }
+
+    #[test]
+    fn oracle_simulate_matches_rk4(c in energy_case()) {
+        dynamics::oracle_simulate_matches_rk4(&c)?;
+    }
+}
+
+proptest! {
+    // Each case stacks and decomposes a regressor of up to 490 × 70 (≈ 3 ms).
+    #![proptest_config(config::theorem(384))]
 
     #[test]
     fn base_parameters_reproduce_newton_euler(c in robot_case()) {

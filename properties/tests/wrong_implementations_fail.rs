@@ -150,9 +150,32 @@ fn non_christoffel_factorization_reproduces_c_but_fails_skew_symmetry() {
 }
 
 #[test]
-fn newton_euler_model_rejects_com_free_and_diagonal_inertia_inconsistencies() {
+fn christoffel_check_rejects_flipped_coriolis_and_non_christoffel_factorization() {
+    reject_all("factorization_is_christoffel", dynamics::factorization_is_christoffel, &[D::CoriolisSignFlipped, D::NonChristoffelFactorization, D::DiagonalInertiaMatrix]);
+}
+
+#[test]
+fn wrench_in_motion_rejects_wrong_frame_wrong_point_and_wrong_prismatic_columns() {
+    reject_all(
+        "wrench_adds_jacobian_transpose_in_motion",
+        dynamics::wrench_adds_jacobian_transpose_in_motion,
+        &[D::WrenchInEndEffectorFrame, D::WrenchMomentAboutBaseOrigin, D::PrismaticJacobianAsRevolute],
+    );
+}
+
+#[test]
+fn newton_euler_model_rejects_diagonal_inertia() {
     // NE delegates to the oracle while M is diagonal: NE ≠ M q̈ + c + g.
     reject_all("newton_euler_equals_model_terms", dynamics::newton_euler_equals_model_terms, &[D::DiagonalInertiaMatrix]);
+}
+
+/// `NE = M q̈ + c + g` is a consistency check: a mistake made the same way in `NE`, `c`
+/// and `g` passes it (and is caught by the skew symmetry, the energy or the oracle).
+#[test]
+fn consistent_mistakes_pass_the_model_identity() {
+    for m in [D::CoriolisSignFlipped, D::GravitySignFlipped, D::ComOffsetDropped] {
+        assert_eq!(falsify(robot_case(), CASES, |c| dynamics::newton_euler_equals_model_terms(&m, c)), Ok(None), "{m:?} is consistent");
+    }
 }
 
 #[test]
@@ -201,6 +224,8 @@ fn com_free_model_is_self_consistent() {
         ("mdot_minus_two_s_is_skew_symmetric", dynamics::mdot_minus_two_s_is_skew_symmetric),
         ("gravity_terms_are_potential_gradient", dynamics::gravity_terms_are_potential_gradient),
         ("kinetic_energy_is_quadratic_form", dynamics::kinetic_energy_is_quadratic_form),
+        ("factorization_is_christoffel", dynamics::factorization_is_christoffel),
+        ("static_wrench_is_jacobian_transpose", dynamics::static_wrench_is_jacobian_transpose),
     ] {
         assert_eq!(falsify(robot_case(), CASES, |c| check(&m, c)), Ok(None), "{name} must accept the self-consistent {m:?}");
     }

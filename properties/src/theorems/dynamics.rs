@@ -124,6 +124,32 @@ pub fn mdot_minus_two_s_is_skew_symmetric<S: Dynamics + ?Sized>(s: &S, c: &Robot
     mat_close("(Ṁ − 2S) + (Ṁ − 2S)ᵀ (Ṁ by central differences of M; must be 0)", sym.as_ref(), Mat::<f64>::zeros(n, n).as_ref(), tol)
 }
 
+/// **`S` is the Christoffel factorization of the submission's own `M`:**
+/// `S_ij = Σ_k Γ_ijk q̇_k`, `Γ_ijk = ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)`, the partials by
+/// central differences of its `M` with step [`MDOT_STEP`] (errors `≲ 1e-9 max|M|` as in
+/// [`mdot_minus_two_s_is_skew_symmetric`]). This pins `S` down, where `S q̇ = c` and the
+/// skew symmetry do not: `S + A` with `A` skew and `A q̇ = 0` satisfies both. Tolerance
+/// `1e-6` relative to `max|M| max(‖q̇‖₁, 1) + max|S|`.
+pub fn factorization_is_christoffel<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+    let n = c.robot.dof();
+    let h = MDOT_STEP;
+    let mut partials = Vec::with_capacity(n);
+    for k in 0..n {
+        let mut e = vec![0.0; n];
+        e[k] = 1.0;
+        let plus = inertia_of(s, &c.robot, &along(&c.q, h, &e))?;
+        let minus = inertia_of(s, &c.robot, &along(&c.q, -h, &e))?;
+        partials.push((&plus - &minus) * faer::Scale(0.5 / h));
+    }
+    let christoffel = Mat::from_fn(n, n, |i, j| {
+        (0..n).map(|k| 0.5 * (partials[k][(i, j)] + partials[j][(i, k)] - partials[i][(j, k)]) * c.dq[k]).sum::<f64>()
+    });
+    let m = inertia_of(s, &c.robot, &c.q)?;
+    let f = matrix("factorization", s.factorization(&c.robot, &c.q, &c.dq), n, n)?;
+    let tol = Tol::scaled(1e-6, max_abs(m.as_ref()) * l1(&c.dq).max(1.0) + max_abs(f.as_ref()));
+    mat_close("S(q, q̇) (must equal Σ_k Γ_ijk q̇_k from central differences of M)", f.as_ref(), christoffel.as_ref(), tol)
+}
+
 /// **Newton–Euler is the dynamic model: `NE(q, q̇, q̈) = M(q) q̈ + c(q, q̇) + g(q)`** with the
 /// submission's own `M`, `c`, `g` (the robot's gravity, no wrench): `NE` is affine in `q̈`
 /// with slope `M`, and its value at `q̈ = 0` is the part quadratic in `q̇` (`c`) plus the part
@@ -163,6 +189,19 @@ pub fn static_wrench_is_jacobian_transpose<S: Dynamics + ?Sized>(s: &S, c: &Robo
     let j = matrix("jacobian", s.jacobian(r, &c.q), 6, n)?;
     let jt_f = j.transpose() * col(&c.wrench);
     col_close("NE₀(q, 0, 0; F_e) (must equal Jᵀ F_e)", &col(&tau), &jt_f, Tol::scaled(1e-9, max_abs(j.as_ref()) * l1(&c.wrench)))
+}
+
+/// **A wrench adds `Jᵀ F_e` in motion too: `NE(q, q̇, q̈; F_e) − NE(q, q̇, q̈) = J(q)ᵀ F_e`**
+/// (the robot's gravity), with the submission's own `J`: the tip load enters the backward
+/// recursion linearly and does not depend on the motion. Tolerance `1e-9` relative to the
+/// largest of `max|J| ‖F_e‖₁` and `max|NE|`.
+pub fn wrench_adds_jacobian_transpose_in_motion<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+    let (r, n) = (&c.robot, c.robot.dof());
+    let loaded = vector("inverse_dynamics", s.inverse_dynamics(r, &c.q, &c.dq, &c.ddq, true, Some(c.wrench)), n)?;
+    let free = vector("inverse_dynamics", s.inverse_dynamics(r, &c.q, &c.dq, &c.ddq, true, None), n)?;
+    let j = matrix("jacobian", s.jacobian(r, &c.q), 6, n)?;
+    let scale = (max_abs(j.as_ref()) * l1(&c.wrench)).max(vmax(&loaded)).max(vmax(&free));
+    col_close("NE(q, q̇, q̈; F_e) − NE(q, q̇, q̈) (must equal Jᵀ F_e)", &(col(&loaded) - col(&free)), &(j.transpose() * col(&c.wrench)), Tol::scaled(1e-9, scale))
 }
 
 /// **`g(q) = (∂U/∂q)ᵀ`** with the submission's own potential energy: the gravity terms are
@@ -347,6 +386,41 @@ pub fn energy_conserved_in_free_motion<S: Dynamics + ?Sized>(s: &S, c: &RobotCas
     let n = c.robot.dof();
     let torque = |_: f64| vec![0.0; n];
     energy_balance(s, &c.robot, &c.q, &c.dq, &torque)
+}
+
+/// **The oracle's forward dynamics inverts Newton–Euler:**
+/// `forward_dynamics(q, q̇, NE(q, q̇, q̈)) = q̈` (`M` is invertible). Tolerance `1e-7`
+/// relative to `max(‖q̈‖∞, 1)` times the condition number `λ_max/λ_min` of `M`, capped at
+/// `1e4` (the error of a Cholesky solve grows with it). (About the oracle itself: the
+/// contract has no forward dynamics.)
+pub fn forward_dynamics_inverts_newton_euler(c: &RobotCase) -> Result<(), TestCaseError> {
+    let r = &c.robot;
+    let tau = Oracle.inverse_dynamics(r, &c.q, &c.dq, &c.ddq, true, None).map_err(|e| oracle_failure("NE", e))?;
+    let ddq = oracle::dynamics::forward_dynamics(r, &c.q, &c.dq, &tau).map_err(|e| oracle_failure("the forward dynamics", e))?;
+    let m = Oracle.inertia_matrix(r, &c.q).map_err(|e| oracle_failure("M", e))?;
+    let eig = m.self_adjoint_eigenvalues(Side::Lower).map_err(|e| TestCaseError::fail(format!("eigenvalues of M: {e:?}")))?;
+    let kappa = (eig[eig.len() - 1] / eig[0]).min(1e4);
+    col_close("forward_dynamics(q, q̇, NE(q, q̇, q̈)) (must equal q̈)", &col(&ddq), &col(&c.ddq), Tol::scaled(1e-7 * kappa.max(1.0), vmax(&c.ddq)))
+}
+
+/// **The oracle's `simulate` is the RK4 of the theorems:** its trajectory from the case's
+/// `(q, q̇)` under the case's `τ(t)` (`dt =` [`ENERGY_DT`], [`ENERGY_STEPS`] steps) equals
+/// the one the energy theorems integrate for the [`Oracle`] submission, sample by sample,
+/// within `1e-9` relative to the largest state entry. (About the oracle itself.)
+pub fn oracle_simulate_matches_rk4(c: &EnergyCase) -> Result<(), TestCaseError> {
+    let r = &c.case.robot;
+    let torque = |t: f64| c.torque.at(t);
+    let ours = simulate_own_model(&Oracle, r, &c.case.q, &c.case.dq, &torque)?;
+    let theirs = oracle::dynamics::simulate(r, &c.case.q, &c.case.dq, |t, _, _| c.torque.at(t), ENERGY_DT, ENERGY_STEPS).map_err(|e| oracle_failure("simulate", e))?;
+    ensure(theirs.q.len() == ours.len(), || format!("simulate returned {} samples, expected {}", theirs.q.len(), ours.len()))?;
+    let scale = ours.iter().map(|(_, q, dq)| vmax(q).max(vmax(dq))).fold(0.0f64, f64::max);
+    let tol = Tol::scaled(1e-9, scale);
+    for (k, (t, q, dq)) in ours.iter().enumerate() {
+        ensure((theirs.time[k] - t).abs() <= 1e-12, || format!("sample {k}: simulate's time is {}, expected {t}", theirs.time[k]))?;
+        col_close(&format!("q at t = {t:.4} s (simulate vs RK4)"), &col(&theirs.q[k]), &col(q), tol)?;
+        col_close(&format!("q̇ at t = {t:.4} s (simulate vs RK4)"), &col(&theirs.dq[k]), &col(dq), tol)?;
+    }
+    Ok(())
 }
 
 /// **The standard regressor reproduces Newton–Euler: `Y(q, q̇, q̈) π = NE(q, q̇, q̈)`** for the
