@@ -297,9 +297,12 @@ fn own_forward_dynamics<S: Dynamics + ?Sized>(s: &S, r: &Robot, q: &[f64], dq: &
     Ok((0..n).map(|i| rhs[(i, 0)]).collect())
 }
 
-/// Samples `(t_k, q_k, q̇_k)`, `k = 0..=ENERGY_STEPS`, of the classical RK4 integration of the
-/// submission's own model under `τ(t)`.
-fn simulate_own_model<S: Dynamics + ?Sized>(s: &S, r: &Robot, q0: &[f64], dq0: &[f64], torque: &dyn Fn(f64) -> Vec<f64>) -> Result<Vec<(f64, Vec<f64>, Vec<f64>)>, TestCaseError> {
+/// Samples `(t_k, q_k, q̇_k)` of a motion.
+type Samples = Vec<(f64, Vec<f64>, Vec<f64>)>;
+
+/// The samples `k = 0..=ENERGY_STEPS` of the classical RK4 integration of the submission's
+/// own model under `τ(t)`.
+fn simulate_own_model<S: Dynamics + ?Sized>(s: &S, r: &Robot, q0: &[f64], dq0: &[f64], torque: &dyn Fn(f64) -> Vec<f64>) -> Result<Samples, TestCaseError> {
     let dt = ENERGY_DT;
     let mut out = vec![(0.0, q0.to_vec(), dq0.to_vec())];
     let (mut q, mut dq) = (q0.to_vec(), dq0.to_vec());
