@@ -6,6 +6,7 @@
 //! [`TestCaseError`]: proptest::test_runner::TestCaseError
 
 pub mod clearance;
+pub mod dynamics;
 pub mod energy;
 pub mod ex2;
 pub mod redundancy;
