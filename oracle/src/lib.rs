@@ -9,6 +9,7 @@ pub mod chain;
 pub mod clearance;
 pub mod dynamics;
 pub mod error;
+pub mod eval;
 pub mod exam;
 pub mod kinematics;
 pub mod redundancy;

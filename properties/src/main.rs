@@ -3,10 +3,12 @@
 //! ```text
 //! midterm                          # the main job (for now: the full Exercise 1 solution)
 //! midterm exam ex1 [--fixture F] [--json]
+//! midterm eval < input.json        # M, c, g, τ, J, S, Ṁ of a robot at states (oracle::eval)
 //! ```
 
 use clap::{Parser, Subcommand, ValueEnum};
 use oracle::exam::ex1;
+use std::io::Read;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -29,6 +31,10 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Evaluate the dynamics of a robot at given states: one JSON document on stdin
+    /// (`{"robot": …, "states": […]}`), one on stdout (`{"results": […], "warnings": […]}`);
+    /// see `oracle::eval` for the schema.
+    Eval,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -41,6 +47,7 @@ fn run(cli: Cli) -> Result<String, String> {
     let (exercise, fixture, json) = match cli.command {
         None => (Exercise::Ex1, None, false),
         Some(Command::Exam { exercise, fixture, json }) => (exercise, fixture, json),
+        Some(Command::Eval) => return eval(),
     };
     match exercise {
         Exercise::Ex1 => {
@@ -61,6 +68,14 @@ fn run(cli: Cli) -> Result<String, String> {
             })
         }
     }
+}
+
+/// `midterm eval`: all of stdin through [`oracle::eval::evaluate_str`], pretty JSON out.
+fn eval() -> Result<String, String> {
+    let mut text = String::new();
+    std::io::stdin().read_to_string(&mut text).map_err(|e| format!("cannot read stdin: {e}"))?;
+    let out = oracle::eval::evaluate_str(&text).map_err(|e| e.to_string())?;
+    serde_json::to_string_pretty(&out).map_err(|e| format!("cannot write the result: {e}"))
 }
 
 fn main() -> ExitCode {
