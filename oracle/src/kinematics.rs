@@ -98,12 +98,34 @@ pub fn jacobian_into(chain: &Chain, frames: &[Pose<f64>], link: usize, p: Vec3<f
     }
 }
 
-/// Geometric Jacobian (6×n, linear rows first, base frame) of the origin of frame `n`.
+/// Geometric Jacobian (6×n, linear rows first, base frame) of the origin of frame `n`:
+/// column `j` is `[z_j × (p_n − p_j) ; z_j]` (revolute) or `[z_j ; 0]` (prismatic).
+///
+/// Same values as [`jacobian_into`] on [`forward_kinematics`], without the list of frames:
+/// the forward pass parks `(p_j ; z_j)` in column `j` of the result, the second pass
+/// overwrites it once `p_n` is known.
 pub fn jacobian(chain: &Chain, q: &[f64]) -> Result<Mat<f64>> {
-    let f = forward_kinematics(chain, q)?;
+    chain.check_joints("q", q)?;
     let n = chain.dof();
-    let mut j = Mat::zeros(6, n);
-    jacobian_into(chain, &f, n, f[n].pos, j.as_mut());
+    let mut j = Mat::<f64>::zeros(6, n);
+    let mut pose = Pose::identity();
+    for (c, (link, &qi)) in chain.links().iter().zip(q).enumerate() {
+        let col = j.col_as_slice_mut(c);
+        col[..3].copy_from_slice(&pose.pos.0);
+        col[3..].copy_from_slice(&pose.z().0);
+        pose = pose.compose(&dh_transform(link, qi));
+    }
+    let p = pose.pos;
+    for (c, link) in chain.links().iter().enumerate() {
+        let col = j.col_as_slice_mut(c);
+        let (pj, z) = (Vec3([col[0], col[1], col[2]]), Vec3([col[3], col[4], col[5]]));
+        let (lin, ang) = match link.joint {
+            crate::chain::Joint::Revolute => (z.cross(p - pj), z),
+            crate::chain::Joint::Prismatic => (z, Vec3::zero()),
+        };
+        col[..3].copy_from_slice(&lin.0);
+        col[3..].copy_from_slice(&ang.0);
+    }
     Ok(j)
 }
 
