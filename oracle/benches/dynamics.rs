@@ -95,8 +95,11 @@ fn bench<'a, R>(
     }
 }
 
+/// `(q, q̇, q̈)`.
+type State = (Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// A deterministic joint state of `n` joints.
-fn state(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+fn state(n: usize) -> State {
     let q = (0..n).map(|i| 0.1 * i as f64 + 0.3).collect();
     let dq = (0..n).map(|i| 0.2 - 0.05 * i as f64).collect();
     let ddq = (0..n).map(|i| 0.3 * (i as f64).sin()).collect();
@@ -132,7 +135,7 @@ fn main() {
     // Scaling: random physical nR chains.
     let mut rng = common::Rng(20240424);
     let sizes = [6usize, 12, 24, 30, 48];
-    let robots: Vec<(Robot, (Vec<f64>, Vec<f64>, Vec<f64>))> = sizes
+    let robots: Vec<(Robot, State)> = sizes
         .iter()
         .map(|&n| (common::random_robot(&mut rng, n, false), state(n)))
         .collect();
