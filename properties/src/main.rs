@@ -3,11 +3,13 @@
 //! ```text
 //! midterm                          # the main job: grade the bundled typical-student submission
 //! midterm grade [--submission NAME] [--results results.json] [--seed N]
-//! midterm exam ex1|ex2|ex3|ex4 [--fixture F] [--json]
+//! midterm exam ex1|ex2|ex3|ex4 [--fixture F] [--json] [--variant N] [--svg FILE]
+//! midterm eval < input.json        # M, c, g, τ, J, S, Ṁ of a robot at states (oracle::eval)
 //! ```
 
 use clap::{Parser, Subcommand, ValueEnum};
 use oracle::exam::{ex1, ex2, ex3, ex4};
+use std::io::Read;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -55,6 +57,10 @@ enum Command {
         #[arg(long)]
         svg: Option<PathBuf>,
     },
+    /// Evaluate the dynamics of a robot at given states: one JSON document on stdin
+    /// (`{"robot": …, "states": […]}`), one on stdout (`{"results": […], "warnings": […]}`);
+    /// see `oracle::eval` for the schema.
+    Eval,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -214,6 +220,7 @@ fn solve(exercise: Exercise, fixture: Option<PathBuf>) -> Result<(String, oracle
 fn run(cli: Cli) -> Result<String, String> {
     oracle::init();
     let (exercise, fixture, json) = match cli.command {
+        Some(Command::Eval) => return eval(),
         None => return grade(Bundled::Student, None, None, None, None),
         Some(Command::Grade { submission, results, seed, points, figures }) => return grade(submission, results, seed, points, figures),
         Some(Command::Exam { exercise, fixture: _, json, variant: Some(seed), .. }) => return variant(exercise, seed, json),
@@ -233,6 +240,14 @@ fn run(cli: Cli) -> Result<String, String> {
     };
     let (title, answers) = solve(exercise, fixture)?;
     Ok(if json { serde_json::to_string_pretty(&answers.to_json()).expect("answers serialise") } else { format!("{title}\n\n{}", answers.to_text()) })
+}
+
+/// `midterm eval`: all of stdin through [`oracle::eval::evaluate_str`], pretty JSON out.
+fn eval() -> Result<String, String> {
+    let mut text = String::new();
+    std::io::stdin().read_to_string(&mut text).map_err(|e| format!("cannot read stdin: {e}"))?;
+    let out = oracle::eval::evaluate_str(&text).map_err(|e| e.to_string())?;
+    serde_json::to_string_pretty(&out).map_err(|e| format!("cannot write the result: {e}"))
 }
 
 fn main() -> ExitCode {
