@@ -22,7 +22,7 @@ pub use oracle;
 /// against the submission and fails with the check's claim, the shrunk counterexample,
 /// what differs and the seed:
 ///
-/// ```ignore
+/// ```text
 /// properties::grade!(MySubmission);                                  // every check
 /// properties::grade!(MySubmission, only: [Redundancy, EnergyDecrease]); // some contracts
 /// ```
@@ -42,8 +42,13 @@ macro_rules! grade {
             tp_bounded_for_rank_deficient_second_task, tp_matches_oracle, clearance_is_brute_force_minimum,
             clearance_gradient_matches_finite_differences, clearance_matches_oracle, ex2_model_matches_oracle,
             ex2_factorization_is_christoffel, ex2_regressor_is_valid_and_minimal, ex2_desired_torque,
-            ex2_equilibria_are_complete, ex2_balancing_cancels_gravity, ex2_tip_acceleration, ex4_bang_bang,
-            ex4_half_gravity, ex4_energy_decreases_from_rest, ex1_exam_answers
+            ex2_equilibria_are_complete, ex2_balancing_cancels_gravity, ex2_tip_acceleration,
+            dynamics_inertia_matrix_spd, dynamics_s_reproduces_c, dynamics_mdot_minus_2s_skew, dynamics_s_is_christoffel,
+            dynamics_ne_equals_model, dynamics_ne0_at_rest_is_zero, dynamics_static_wrench, dynamics_wrench_in_motion,
+            dynamics_gravity_is_potential_gradient, dynamics_kinetic_energy, dynamics_energy_balance,
+            dynamics_energy_conserved, dynamics_ne_matches_oracle, dynamics_m_matches_oracle, dynamics_g_matches_oracle,
+            dynamics_j_matches_oracle, ex4_bang_bang, ex4_half_gravity, ex4_energy_decreases_from_rest,
+            ex1_exam_answers, ex3_exam_answers, ex4_exam_answers
         );
     };
 }

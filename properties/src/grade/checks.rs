@@ -3,11 +3,12 @@
 use super::run::{property, single};
 use super::{Check, Kind};
 use crate::strategies::exam::{ex2_case, ex4_case};
-use crate::strategies::{clearance_case, pg_case, tp_case};
-use crate::theorems::{clearance, energy, ex2, redundancy};
+use crate::strategies::{clearance_case, energy_case, pg_case, robot_case, tp_case};
+use crate::theorems::{clearance, dynamics, energy, ex2, redundancy};
 
 const EX1: &str = "Exercise 1: redundancy";
 const EX2: &str = "Exercise 2: 2R spatial robot";
+const EX3: &str = "Exercises 2-3: dynamics of DH chains";
 const EX4: &str = "Exercise 4: energy";
 const EXAM: &str = "frozen exam answers";
 
@@ -49,10 +50,28 @@ pub fn registry() -> Vec<Check> {
         check!(ex2_equilibria_are_complete, EX2, "Ex2Model", Differential, 3.0, 16, ex2_case(), ex2::equilibria_are_complete, "the listed equilibria are exactly the solutions of g(q) = 0"),
         check!(ex2_balancing_cancels_gravity, EX2, "Ex2Model", Differential, 2.0, 32, ex2_case(), ex2::balancing_cancels_gravity, "the balancing parameters make g(q) ≡ 0"),
         check!(ex2_tip_acceleration, EX2, "Ex2Model", Differential, 2.0, 48, ex2_case(), ex2::tip_acceleration_matches_oracle, "p̈_yz = J_yz M⁻¹ J_yzᵀ F at rest, balanced"),
+        check!(dynamics_inertia_matrix_spd, EX3, "Dynamics", SelfConsistency, 1.0, 64, robot_case(), dynamics::inertia_matrix_symmetric_positive_definite, "M(q) is symmetric positive definite"),
+        check!(dynamics_s_reproduces_c, EX3, "Dynamics", SelfConsistency, 1.0, 64, robot_case(), dynamics::factorization_reproduces_velocity_terms, "S(q, q̇) q̇ = c(q, q̇)"),
+        check!(dynamics_mdot_minus_2s_skew, EX3, "Dynamics", SelfConsistency, 2.0, 48, robot_case(), dynamics::mdot_minus_two_s_is_skew_symmetric, "Ṁ − 2S is skew-symmetric (Ṁ from the submission's own M)"),
+        check!(dynamics_s_is_christoffel, EX3, "Dynamics", SelfConsistency, 1.0, 32, robot_case(), dynamics::factorization_is_christoffel, "S_ij = Σ_k Γ_ijk q̇_k with Γ from the submission's own M"),
+        check!(dynamics_ne_equals_model, EX3, "Dynamics", SelfConsistency, 2.0, 64, robot_case(), dynamics::newton_euler_equals_model_terms, "NE(q, q̇, q̈) = M q̈ + c + g"),
+        check!(dynamics_ne0_at_rest_is_zero, EX3, "Dynamics", SelfConsistency, 1.0, 64, robot_case(), dynamics::newton_euler_at_rest_without_gravity_is_zero, "NE₀(q, 0, 0) = 0 in free space"),
+        check!(dynamics_static_wrench, EX3, "Dynamics", SelfConsistency, 2.0, 64, robot_case(), dynamics::static_wrench_is_jacobian_transpose, "NE₀(q, 0, 0; F_e) = Jᵀ F_e"),
+        check!(dynamics_wrench_in_motion, EX3, "Dynamics", SelfConsistency, 1.0, 64, robot_case(), dynamics::wrench_adds_jacobian_transpose_in_motion, "a wrench adds Jᵀ F_e in any motion"),
+        check!(dynamics_gravity_is_potential_gradient, EX3, "Dynamics", SelfConsistency, 1.0, 48, robot_case(), dynamics::gravity_terms_are_potential_gradient, "g(q) = ∂U/∂q"),
+        check!(dynamics_kinetic_energy, EX3, "Dynamics", SelfConsistency, 1.0, 64, robot_case(), dynamics::kinetic_energy_is_quadratic_form, "T = ½ q̇ᵀ M q̇"),
+        check!(dynamics_energy_balance, EX3, "Dynamics", SelfConsistency, 2.0, 12, energy_case(), dynamics::energy_balance_along_simulated_motion, "E(t) − E(0) = ∫ q̇ᵀτ dt along a simulated motion"),
+        check!(dynamics_energy_conserved, EX3, "Dynamics", SelfConsistency, 1.0, 12, robot_case(), dynamics::energy_conserved_in_free_motion, "with τ = 0 the energy is conserved"),
+        check!(dynamics_ne_matches_oracle, EX3, "Dynamics", Differential, 2.0, 64, robot_case(), dynamics::inverse_dynamics_matches_oracle, "NE with gravity and wrench equals the oracle's"),
+        check!(dynamics_m_matches_oracle, EX3, "Dynamics", Differential, 1.0, 64, robot_case(), dynamics::inertia_matrix_matches_oracle, "M(q) equals the oracle's"),
+        check!(dynamics_g_matches_oracle, EX3, "Dynamics", Differential, 1.0, 64, robot_case(), dynamics::gravity_terms_match_oracle, "g(q) equals the oracle's"),
+        check!(dynamics_j_matches_oracle, EX3, "Dynamics", Differential, 1.0, 64, robot_case(), dynamics::jacobian_matches_oracle, "the geometric Jacobian equals the oracle's"),
         check!(ex4_bang_bang, EX4, "EnergyDecrease", SelfConsistency, 2.0, 64, ex4_case(), energy::bang_bang_minimises_energy_rate, "τ = −T sign q̇ minimises Ė = q̇ᵀτ in the box"),
         check!(ex4_half_gravity, EX4, "EnergyDecrease", SelfConsistency, 2.0, 64, ex4_case(), energy::half_gravity_minimises_energy_acceleration, "at rest τ = g/2 minimises Ë = −¼ gᵀM⁻¹g"),
         check!(ex4_energy_decreases_from_rest, EX4, "EnergyDecrease", SelfConsistency, 1.0, 32, ex4_case(), energy::energy_decreases_from_rest, "from rest with the chosen τ, E decreases as Ë t²/2"),
         Check { name: "ex1_exam_answers", topic: EXAM, contract: "Redundancy", claim: "the official numbers of Exercise 1 (q̇_PG, q̇_TP,A, q̇_TP,B, H, ∇H)", kind: Frozen, default_points: 3.0, run: |s, _| single(|| super::frozen::ex1(s)) },
+        Check { name: "ex3_exam_answers", topic: EXAM, contract: "Dynamics", claim: "Exercise 3 on the PUMA 560: NE₀(q, 0, 0) = 0 in free space and Jᵀ F_e with the fixture's wrench", kind: Frozen, default_points: 2.0, run: |s, _| single(|| super::frozen::ex3(s)) },
+        Check { name: "ex4_exam_answers", topic: EXAM, contract: "EnergyDecrease", claim: "Exercise 4 at the fixture: τ = −T sign q̇ (0 at rest) and τ = g/2", kind: Frozen, default_points: 2.0, run: |s, _| single(|| super::frozen::ex4(s)) },
     ]
 }
 

@@ -73,4 +73,6 @@ impl Figure for ClearanceCase {
 }
 
 impl Figure for Ex2Case {}
+impl Figure for crate::strategies::RobotCase {}
+impl Figure for crate::strategies::EnergyCase {}
 impl Figure for Ex4Case {}

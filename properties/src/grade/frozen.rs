@@ -49,3 +49,37 @@ pub fn ex1(s: &(dyn Submission + Send + Sync)) -> Result<(), TestCaseError> {
     let flat: Vec<f64> = (0..3).flat_map(|i| (0..2).map(move |j| (i, j))).map(|(i, j)| jp[(i, j)]).collect();
     printed("Je_pinv (rows)", &flat, &[0.0, 0.3333, -1.0, -0.3333, 1.0, 0.6667])
 }
+
+/// Exercise 3 on `fixtures/ex3.toml` (PUMA 560, lenient): free space gives 0, the wrench
+/// gives `Jᵀ F_e` (the oracle's Jacobian).
+pub fn ex3(s: &(dyn Submission + Send + Sync)) -> Result<(), TestCaseError> {
+    let f = oracle::exam::ex3::Ex3Fixture::exam().map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let expected = oracle::exam::ex3::solve(&f).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let (robot, _) = f.robot.robot().map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let zero = vec![0.0; robot.dof()];
+    let w: [f64; 6] = [f.wrench[0], f.wrench[1], f.wrench[2], f.wrench[3], f.wrench[4], f.wrench[5]];
+    let free = answer("inverse_dynamics", s.inverse_dynamics(&robot, &f.q, &zero, &zero, false, None))?;
+    close("NE₀(q, 0, 0) in free space", &free, &expected.free_space)?;
+    let with = answer("inverse_dynamics", s.inverse_dynamics(&robot, &f.q, &zero, &zero, false, Some(w)))?;
+    close("NE₀(q, 0, 0; F_e)", &with, &expected.jacobian_transpose_wrench)
+}
+
+/// Exercise 4 on `fixtures/ex4.toml`.
+pub fn ex4(s: &(dyn Submission + Send + Sync)) -> Result<(), TestCaseError> {
+    let f = oracle::exam::ex4::Ex4Fixture::exam().map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let expected = oracle::exam::ex4::solve(&f).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let robot = oracle::exam::ex2::robot(&f.parameters).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let bang = answer("fastest_energy_decrease", s.fastest_energy_decrease(&robot, &f.moving_q, &f.moving_dq, &expected.bounds))?;
+    close("τ (moving, bang-bang)", &bang, &expected.bang_bang)?;
+    let rest = answer("energy_decrease_at_rest", s.energy_decrease_at_rest(&robot, &f.rest_q, &expected.bounds))?;
+    close("τ (at rest)", &rest, &expected.half_gravity)
+}
+
+fn close(what: &str, got: &[f64], expected: &[f64]) -> Result<(), TestCaseError> {
+    ensure(got.len() == expected.len(), || format!("{what}: {} entries, expected {}", got.len(), expected.len()))?;
+    let tol = crate::compare::Tol::scaled(1e-8, expected.iter().fold(1.0f64, |m, x| m.max(x.abs())));
+    for (i, (g, e)) in got.iter().zip(expected).enumerate() {
+        ensure(tol.matches(*g, *e), || format!("{what}[{i}] = {g:.9}, expected {e:.9}; all: {got:?} vs {expected:?}"))?;
+    }
+    Ok(())
+}

@@ -3,7 +3,7 @@
 
 use super::energy_mutants::EnergyMutant;
 use super::ex2_mutants::Ex2Mutant;
-use super::mutants::RedundancyMutant;
+use super::mutants::{DynamicsMutant, RedundancyMutant};
 use super::Oracle;
 use crate::contract::{Answer, ClearanceAnswer, Dynamics, EnergyDecrease, Ex2Model, Ex2Parameters, Redundancy};
 use faer::{Col, Mat, MatRef};
@@ -17,6 +17,7 @@ pub enum Mutant {
     Redundancy(RedundancyMutant),
     Ex2(Ex2Mutant),
     Energy(EnergyMutant),
+    Dynamics(DynamicsMutant),
 }
 
 impl Mutant {
@@ -25,6 +26,7 @@ impl Mutant {
         let mut v: Vec<Mutant> = RedundancyMutant::ALL.iter().map(|m| Mutant::Redundancy(*m)).collect();
         v.extend(Ex2Mutant::ALL.iter().map(|m| Mutant::Ex2(*m)));
         v.extend(EnergyMutant::ALL.iter().map(|m| Mutant::Energy(*m)));
+        v.extend(DynamicsMutant::ALL.iter().map(|m| Mutant::Dynamics(*m)));
         v
     }
 }
@@ -97,24 +99,24 @@ impl EnergyDecrease for Mutant {
 
 impl Dynamics for Mutant {
     fn inverse_dynamics(&self, robot: &Robot, q: &[f64], dq: &[f64], ddq: &[f64], gravity: bool, wrench: Option<[f64; 6]>) -> Answer<Vec<f64>> {
-        Oracle.inverse_dynamics(robot, q, dq, ddq, gravity, wrench)
+        dispatch!(self, Dynamics, Dynamics::inverse_dynamics(robot, q, dq, ddq, gravity, wrench))
     }
     fn inertia_matrix(&self, robot: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
-        Dynamics::inertia_matrix(&Oracle, robot, q)
+        dispatch!(self, Dynamics, Dynamics::inertia_matrix(robot, q))
     }
     fn velocity_terms(&self, robot: &Robot, q: &[f64], dq: &[f64]) -> Answer<Vec<f64>> {
-        Dynamics::velocity_terms(&Oracle, robot, q, dq)
+        dispatch!(self, Dynamics, Dynamics::velocity_terms(robot, q, dq))
     }
     fn gravity_terms(&self, robot: &Robot, q: &[f64]) -> Answer<Vec<f64>> {
-        Dynamics::gravity_terms(&Oracle, robot, q)
+        dispatch!(self, Dynamics, Dynamics::gravity_terms(robot, q))
     }
     fn factorization(&self, robot: &Robot, q: &[f64], dq: &[f64]) -> Answer<Mat<f64>> {
-        Dynamics::factorization(&Oracle, robot, q, dq)
+        dispatch!(self, Dynamics, Dynamics::factorization(robot, q, dq))
     }
     fn jacobian(&self, robot: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
-        Oracle.jacobian(robot, q)
+        dispatch!(self, Dynamics, Dynamics::jacobian(robot, q))
     }
     fn energy(&self, robot: &Robot, q: &[f64], dq: &[f64]) -> Answer<(f64, f64)> {
-        Oracle.energy(robot, q, dq)
+        dispatch!(self, Dynamics, Dynamics::energy(robot, q, dq))
     }
 }
