@@ -117,72 +117,46 @@ pub fn robots() -> Vec<Robot> {
     out
 }
 
-/// Parameters of the Exercise 2 robot (symbols of the exam).
+/// The Exercise-2 robot with one fixed parameter set, built by the oracle's own
+/// `exam::ex2` (one description of the robot, shared with the exam module).
 #[derive(Clone, Copy, Debug)]
-pub struct Ex2 {
-    pub l1: f64,
-    pub l2: f64,
-    pub m1: f64,
-    pub m2: f64,
-    pub rc1: [f64; 3],
-    pub rc2x: f64,
-    pub ic1: [[f64; 3]; 3],
-    pub ic2: [f64; 3],
-    pub g0: f64,
+pub struct Ex2(pub oracle::exam::ex2::closed_form::Ex2Parameters);
+
+impl std::ops::Deref for Ex2 {
+    type Target = oracle::exam::ex2::closed_form::Ex2Parameters;
+    fn deref(&self) -> &Self::Target {
+        &self.0
+    }
 }
 
 impl Ex2 {
     pub fn sample() -> Ex2 {
-        Ex2 {
+        Ex2(oracle::exam::ex2::closed_form::Ex2Parameters {
             l1: 0.5,
             l2: 0.8,
             m1: 3.0,
             m2: 2.0,
             rc1: [0.1, 0.05, -0.2],
             rc2x: -0.3,
-            ic1: [
-                [0.05, 0.004, -0.003],
-                [0.004, 0.06, 0.002],
-                [-0.003, 0.002, 0.07],
-            ],
+            ic1: [[0.05, 0.004, -0.003], [0.004, 0.06, 0.002], [-0.003, 0.002, 0.07]],
             ic2: [0.02, 0.05, 0.06],
             g0: 9.81,
-        }
+        })
     }
     /// DH table of the exam: (α, a, d, θ) = (−π/2, 0, l1, q1), (0, l2, 0, q2).
     pub fn chain(&self) -> Chain {
-        Chain::new(vec![
-            DhLink::revolute(-PI / 2.0, 0.0, self.l1, 0.0),
-            DhLink::revolute(0.0, self.l2, 0.0, 0.0),
-        ])
-        .unwrap()
+        oracle::exam::ex2::chain(&self.0).unwrap()
     }
     /// Gravity along −x0 (`gv0 = [−g0 0 0]'` of the MATLAB code).
     pub fn gravity(&self) -> [f64; 3] {
         [-self.g0, 0.0, 0.0]
     }
     pub fn robot(&self) -> Robot {
-        let b1 = RigidBody {
-            mass: self.m1,
-            com: self.rc1,
-            inertia: self.ic1,
-        };
-        let [ixx, iyy, izz] = self.ic2;
-        let b2 = RigidBody::with_diagonal_inertia(self.m2, [self.rc2x, 0.0, 0.0], ixx, iyy, izz);
-        Robot::new(self.chain(), vec![b1, b2], self.gravity()).unwrap()
+        oracle::exam::ex2::robot(&self.0).unwrap()
     }
     /// The dynamic coefficients a1..a6 of the solution.
     pub fn coefficients(&self) -> [f64; 6] {
-        let [rx, _, rz] = self.rc1;
-        let l = self.l2 + self.rc2x;
-        [
-            self.ic1[1][1] + self.ic2[0] + self.m1 * (rx * rx + rz * rz),
-            self.ic2[1] - self.ic2[0] + self.m2 * l * l,
-            self.ic2[2] + self.m2 * l * l,
-            -self.m2 * l,
-            -self.m1 * rx,
-            -self.m1 * rz,
-        ]
+        oracle::exam::ex2::closed_form::coefficients(&self.0)
     }
 }
 
