@@ -3,6 +3,10 @@
 //! Policy: `got` matches `expected` when `|got − expected| ≤ abs + rel·|expected|`, with
 //! `abs = rel · scale` where `scale` is the magnitude of the problem's data (e.g. the
 //! largest entry of the matrices involved, at least 1). Defaults: `rel = 1e-8`.
+//!
+//! Overridable: the environment variable `MIDTERM_TOLERANCE` (a positive factor, default 1)
+//! multiplies every tolerance of every check, e.g. `MIDTERM_TOLERANCE=100` for a class
+//! whose implementations use single precision somewhere.
 
 use faer::{Col, Mat, MatRef};
 use proptest::test_runner::TestCaseError;
@@ -14,9 +18,16 @@ pub struct Tol {
     pub abs: f64,
 }
 
+/// The factor `MIDTERM_TOLERANCE` (default 1) applied to every tolerance.
+pub fn tolerance_factor() -> f64 {
+    static FACTOR: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+    *FACTOR.get_or_init(|| std::env::var("MIDTERM_TOLERANCE").ok().and_then(|v| v.trim().parse::<f64>().ok()).filter(|x| *x > 0.0 && x.is_finite()).unwrap_or(1.0))
+}
+
 impl Tol {
-    /// `rel` relative, `rel · max(scale, 1)` absolute.
+    /// `rel` relative, `rel · max(scale, 1)` absolute, both times [`tolerance_factor`].
     pub fn scaled(rel: f64, scale: f64) -> Self {
+        let rel = rel * tolerance_factor();
         Tol { rel, abs: rel * scale.abs().max(1.0) }
     }
     pub fn matches(&self, got: f64, expected: f64) -> bool {

@@ -60,7 +60,7 @@ where
         max_global_rejects: 8192,
         // Shrink to the end (proptest reports on stderr when it gives up), within 5 s.
         max_shrink_iters: 100_000,
-        max_shrink_time: 5_000,
+        max_shrink_time: (settings.time_budget.as_millis() as u32 / 4).clamp(100, 5_000),
         ..Config::default()
     };
     let mut runner = TestRunner::new(config);

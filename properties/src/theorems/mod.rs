@@ -24,6 +24,14 @@ pub fn answer<T>(method: &str, a: Answer<T>) -> Result<T, TestCaseError> {
     })
 }
 
+/// A vector answer with `n` finite entries, or a failure naming the method and what is wrong.
+pub fn answer_col(method: &str, a: Answer<faer::Col<f64>>, n: usize) -> Result<faer::Col<f64>, TestCaseError> {
+    let v = answer(method, a)?;
+    crate::compare::ensure(v.nrows() == n, || format!("{method}: wrong shape: {} entries, expected {n}", v.nrows()))?;
+    crate::compare::ensure(v.iter().all(|x| x.is_finite()), || format!("{method}: non-finite entry in {:?}", v.iter().collect::<Vec<_>>()))?;
+    Ok(v)
+}
+
 /// Checks that every entry of a submission's vector is finite and that it has `n` entries.
 pub fn finite_vec(what: &str, v: &[f64], n: usize) -> Result<(), TestCaseError> {
     crate::compare::ensure(v.len() == n, || format!("{what} has {} entries, expected {n}", v.len()))?;

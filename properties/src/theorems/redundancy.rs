@@ -1,6 +1,6 @@
 //! Theorems of redundancy resolution (Exercise 1, generalised to any redundant chain).
 
-use super::answer;
+use super::{answer, answer_col};
 use crate::compare::{col_close, ensure, mat_close, max_abs, Tol};
 use crate::contract::Redundancy;
 use crate::strategies::{PgCase, TpCase};
@@ -15,7 +15,7 @@ fn tol_for(j: &Mat<f64>, v: &Col<f64>) -> Tol {
 /// **PG realises the primary task exactly.** For `J` (m×n) of full row rank,
 /// `J q̇_PG = v` for every `v`, `α` and `∇H`, because `J (I − J# J) = 0` and `J J# = I`.
 pub fn pg_realises_primary_task<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> Result<(), TestCaseError> {
-    let qdot = answer("projected_gradient", s.projected_gradient(c.j.as_ref(), &c.v, c.alpha, &c.grad))?;
+    let qdot = answer_col("projected_gradient", s.projected_gradient(c.j.as_ref(), &c.v, c.alpha, &c.grad), c.j.ncols())?;
     ensure(qdot.nrows() == c.j.ncols(), || format!("q̇_PG has {} entries, expected {}", qdot.nrows(), c.j.ncols()))?;
     col_close("J q̇_PG (must equal v)", &(&c.j * &qdot), &c.v, tol_for(&c.j, &c.v))
 }
@@ -26,8 +26,8 @@ pub fn pg_realises_primary_task<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> Re
 /// `δ ⊥ q̇_0` (`q̇_0 ∈ row(J)`). Hypotheses: `J` full row rank, `α > 0`.
 pub fn pg_secondary_term_in_null_space<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> Result<(), TestCaseError> {
     let n = c.j.ncols();
-    let qdot = answer("projected_gradient", s.projected_gradient(c.j.as_ref(), &c.v, c.alpha, &c.grad))?;
-    let q0 = answer("projected_gradient", s.projected_gradient(c.j.as_ref(), &c.v, c.alpha, &Col::zeros(n)))?;
+    let qdot = answer_col("projected_gradient", s.projected_gradient(c.j.as_ref(), &c.v, c.alpha, &c.grad), c.j.ncols())?;
+    let q0 = answer_col("projected_gradient", s.projected_gradient(c.j.as_ref(), &c.v, c.alpha, &Col::zeros(n)), c.j.ncols())?;
     let delta = &qdot - &q0;
     let tol = tol_for(&c.j, &c.grad);
     col_close("J · (secondary term) (must be 0)", &(&c.j * &delta), &Col::zeros(c.j.nrows()), tol)?;
@@ -50,9 +50,9 @@ pub fn pg_secondary_term_in_null_space<S: Redundancy + ?Sized>(s: &S, c: &PgCase
 /// the minimum-norm solution of the stacked system, which is `q̇_PG`.)
 pub fn tp_equals_pg_when_realisable<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> Result<(), TestCaseError> {
     let grad = c.j2.transpose() * &c.u + c.j1.transpose() * &c.s;
-    let pg = answer("projected_gradient", s.projected_gradient(c.j1.as_ref(), &c.v1, c.alpha, &grad))?;
+    let pg = answer_col("projected_gradient", s.projected_gradient(c.j1.as_ref(), &c.v1, c.alpha, &grad), c.j1.ncols())?;
     let v2 = &c.j2 * &pg;
-    let tp = answer("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &v2))?;
+    let tp = answer_col("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &v2), c.j1.ncols())?;
     col_close("q̇_TP (must equal q̇_PG)", &tp, &pg, Tol::scaled(1e-7, max_abs(pg.as_mat())))
 }
 
@@ -60,9 +60,9 @@ pub fn tp_equals_pg_when_realisable<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -
 /// For an arbitrary `∇H` and `v₂ := J₂ q̇_PG`: `J₁ q̇_TP = v₁`, `J₂ q̇_TP = v₂`, and
 /// `‖q̇_TP‖ ≤ ‖q̇_PG‖` (TP keeps only the projection of `α P₁∇H` onto `row(J₂P₁)`).
 pub fn tp_realises_both_tasks_and_is_shorter<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> Result<(), TestCaseError> {
-    let pg = answer("projected_gradient", s.projected_gradient(c.j1.as_ref(), &c.v1, c.alpha, &c.w))?;
+    let pg = answer_col("projected_gradient", s.projected_gradient(c.j1.as_ref(), &c.v1, c.alpha, &c.w), c.j1.ncols())?;
     let v2 = &c.j2 * &pg;
-    let tp = answer("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &v2))?;
+    let tp = answer_col("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &v2), c.j1.ncols())?;
     let tol = Tol::scaled(1e-7, max_abs(pg.as_mat()).max(max_abs(c.j1.as_ref())));
     col_close("J₁ q̇_TP (must equal v₁)", &(&c.j1 * &tp), &c.v1, tol)?;
     col_close("J₂ q̇_TP (must equal v₂ = J₂ q̇_PG)", &(&c.j2 * &tp), &v2, tol)?;
@@ -76,7 +76,7 @@ pub fn tp_realises_both_tasks_and_is_shorter<S: Redundancy + ?Sized>(s: &S, c: &
 /// (a convex problem, so this characterises the optimum). Among the optima `q̇_TP` has
 /// the minimum norm: `q̇_TP − J₁#v₁ ∈ row(J₂P₁)`.
 pub fn tp_second_task_least_squares<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> Result<(), TestCaseError> {
-    let tp = answer("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &c.v2))?;
+    let tp = answer_col("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &c.v2), c.j1.ncols())?;
     let tol = Tol::scaled(1e-7, max_abs(c.j1.as_ref()).max(max_abs(c.j2.as_ref())).max(max_abs(c.v2.as_mat())));
     col_close("J₁ q̇_TP (must equal v₁)", &(&c.j1 * &tp), &c.v1, tol)?;
     let p1 = oracle::redundancy::pseudoinverse(c.j1.as_ref()).map_err(|e| TestCaseError::reject(e.to_string()))?.null_projector();
@@ -143,7 +143,7 @@ pub fn pseudoinverse_of_rank_deficient_product<S: Redundancy + ?Sized>(s: &S, c:
 /// the minimum-norm least-squares correction; just `‖J₁#v₁‖` when `J₂P₁` is round-off).
 pub fn tp_bounded_for_rank_deficient_second_task<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> Result<(), TestCaseError> {
     let (j2, _, trusted) = rank_deficient_second_task(c)?;
-    let tp = answer("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, j2.as_ref(), &c.v2))?;
+    let tp = answer_col("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, j2.as_ref(), &c.v2), c.j1.ncols())?;
     let tol = Tol::scaled(1e-7, max_abs(c.j1.as_ref()).max(max_abs(j2.as_ref())).max(max_abs(c.v2.as_mat())));
     col_close("J₁ q̇_TP (must equal v₁)", &(&c.j1 * &tp), &c.v1, tol)?;
     let j1p = oracle::redundancy::pseudoinverse(c.j1.as_ref()).map_err(|e| TestCaseError::reject(e.to_string()))?.matrix;
@@ -172,7 +172,7 @@ pub fn pseudoinverse_penrose<S: Redundancy + ?Sized>(s: &S, a: &Mat<f64>) -> Res
 
 /// **PG equals the oracle's** for the same `J, v, α, ∇H` (the PG command is unique).
 pub fn pg_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> Result<(), TestCaseError> {
-    let got = answer("projected_gradient", s.projected_gradient(c.j.as_ref(), &c.v, c.alpha, &c.grad))?;
+    let got = answer_col("projected_gradient", s.projected_gradient(c.j.as_ref(), &c.v, c.alpha, &c.grad), c.j.ncols())?;
     let expected = oracle::redundancy::projected_gradient(c.j.as_ref(), &c.v, c.alpha, &c.grad, RankPolicy::default())
         .map_err(|e| TestCaseError::reject(e.to_string()))?
         .qdot;
@@ -182,7 +182,7 @@ pub fn pg_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> Result<()
 /// **TP equals the oracle's** for two arbitrary tasks (`J₁` full row rank, `J₂P₁` of
 /// unambiguous rank): the TP command is unique.
 pub fn tp_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> Result<(), TestCaseError> {
-    let got = answer("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &c.v2))?;
+    let got = answer_col("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &c.v2), c.j1.ncols())?;
     let expected = oracle::redundancy::task_priority_two(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &c.v2, RankPolicy::default())
         .map_err(|e| TestCaseError::reject(e.to_string()))?
         .qdot;
