@@ -49,7 +49,59 @@ fn planar_joints(chain: &Chain, q: &[f64]) -> Answer<Vec<[f64; 2]>> {
     Ok(out)
 }
 
+/// Frames of a DH chain: `(R_i, p_i)` for `i = 0..=n` (standard DH, revolute or prismatic).
+fn frames(chain: &Chain, q: &[f64]) -> Answer<Vec<([[f64; 3]; 3], [f64; 3])>> {
+    if q.len() != chain.dof() {
+        return Err(Unavailable::Failed(format!("q has {} entries, expected {}", q.len(), chain.dof())));
+    }
+    let mut out = vec![([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], [0.0; 3])];
+    for (l, qi) in chain.links().iter().zip(q) {
+        let (theta, d) = if l.joint == Joint::Revolute { (qi + l.theta, l.d) } else { (l.theta, qi + l.d) };
+        let (st, ct, sa, ca) = (theta.sin(), theta.cos(), l.alpha.sin(), l.alpha.cos());
+        let a = [[ct, -st * ca, st * sa], [st, ct * ca, -ct * sa], [0.0, sa, ca]];
+        let (r, p) = *out.last().expect("base");
+        let offset = [l.a * ct, l.a * st, d];
+        let mut rn = [[0.0; 3]; 3];
+        let mut pn = p;
+        for i in 0..3 {
+            pn[i] += (0..3).map(|k| r[i][k] * offset[k]).sum::<f64>();
+            for j in 0..3 {
+                rn[i][j] = (0..3).map(|k| r[i][k] * a[k][j]).sum();
+            }
+        }
+        out.push((rn, pn));
+    }
+    Ok(out)
+}
+
 impl Redundancy for MySolution {
+    fn end_effector_position(&self, chain: &Chain, q: &[f64]) -> Answer<[f64; 3]> {
+        Ok(frames(chain, q)?.last().expect("base").1)
+    }
+
+    fn end_effector_jacobian(&self, chain: &Chain, q: &[f64]) -> Answer<Mat<f64>> {
+        let f = frames(chain, q)?;
+        let pe = f.last().expect("base").1;
+        let mut j = Mat::zeros(6, q.len());
+        for (k, l) in chain.links().iter().enumerate() {
+            let (r, p) = f[k];
+            let z = [r[0][2], r[1][2], r[2][2]];
+            if l.joint == Joint::Revolute {
+                let d = [pe[0] - p[0], pe[1] - p[1], pe[2] - p[2]];
+                let lin = [z[1] * d[2] - z[2] * d[1], z[2] * d[0] - z[0] * d[2], z[0] * d[1] - z[1] * d[0]];
+                for i in 0..3 {
+                    j[(i, k)] = lin[i];
+                    j[(i + 3, k)] = z[i];
+                }
+            } else {
+                for i in 0..3 {
+                    j[(i, k)] = z[i];
+                }
+            }
+        }
+        Ok(j)
+    }
+
     fn pseudoinverse(&self, j: MatRef<'_, f64>) -> Answer<Mat<f64>> {
         pinv(j, 0.0)
     }

@@ -36,7 +36,7 @@ macro_rules! grade {
     };
     ($submission:expr, only: [$($contract:ident),* $(,)?]) => {
         $crate::__grade_tests!(($submission; stringify!($($contract),*));
-            pseudoinverse_penrose, pseudoinverse_of_rank_deficient_product, pg_realises_primary_task,
+            kinematics_matches_oracle, jacobian_is_derivative_of_position, pseudoinverse_penrose, pseudoinverse_of_rank_deficient_product, pg_realises_primary_task,
             pg_secondary_term_in_null_space, pg_matches_oracle, tp_equals_pg_when_realisable,
             tp_realises_both_tasks_and_is_shorter, tp_second_task_least_squares,
             tp_bounded_for_rank_deficient_second_task, tp_matches_oracle, clearance_is_brute_force_minimum,

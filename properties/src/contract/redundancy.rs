@@ -13,8 +13,19 @@ pub struct ClearanceAnswer {
     pub gradient: Col<f64>,
 }
 
-/// Redundancy resolution (Exercise 1 and its generalisations).
+/// Redundancy resolution (Exercise 1 and its generalisations), with the kinematics of the
+/// arm it acts on.
 pub trait Redundancy {
+    /// Position `P_e` of the origin of frame `n` (base frame).
+    fn end_effector_position(&self, chain: &Chain, q: &[f64]) -> Answer<[f64; 3]> {
+        let _ = (chain, q);
+        Err(Unavailable::NotImplemented)
+    }
+    /// Geometric Jacobian of frame `n` (6×n, linear rows first, base frame).
+    fn end_effector_jacobian(&self, chain: &Chain, q: &[f64]) -> Answer<Mat<f64>> {
+        let _ = (chain, q);
+        Err(Unavailable::NotImplemented)
+    }
     /// Moore–Penrose pseudoinverse `J#` (n×m) of `J` (m×n), rank deficiency allowed.
     fn pseudoinverse(&self, j: MatRef<'_, f64>) -> Answer<Mat<f64>> {
         let _ = j;

@@ -3,8 +3,8 @@
 use super::run::{property, single};
 use super::{Check, Kind};
 use crate::strategies::exam::{ex2_case, ex4_case};
-use crate::strategies::{clearance_case, energy_case, pg_case, robot_case, tp_case};
-use crate::theorems::{clearance, dynamics, energy, ex2, redundancy};
+use crate::strategies::{clearance_case, energy_case, pg_case, redundant_arm, robot_case, tp_case};
+use crate::theorems::{clearance, dynamics, energy, ex2, kinematics, redundancy};
 
 const EX1: &str = "Exercise 1: redundancy";
 const EX2: &str = "Exercise 2: 2R spatial robot";
@@ -30,6 +30,8 @@ macro_rules! check {
 pub fn registry() -> Vec<Check> {
     use Kind::*;
     vec![
+        check!(kinematics_matches_oracle, EX1, "Redundancy", Differential, 1.0, 64, redundant_arm(), kinematics::kinematics_matches_oracle, "P_e and the geometric Jacobian equal the oracle's"),
+        check!(jacobian_is_derivative_of_position, EX1, "Redundancy", SelfConsistency, 1.0, 64, redundant_arm(), kinematics::jacobian_is_derivative_of_position, "the Jacobian's linear rows are the derivative of the submission's own P_e(q)"),
         check!(pseudoinverse_penrose, EX1, "Redundancy", SelfConsistency, 1.0, 64, tp_case(), penrose_j1, "J# satisfies the four Penrose conditions"),
         check!(pseudoinverse_of_rank_deficient_product, EX1, "Redundancy", SelfConsistency, 1.0, 64, tp_case(), redundancy::pseudoinverse_of_rank_deficient_product, "the pseudoinverse of a rank-deficient J₂P₁ does not invert round-off"),
         check!(pg_realises_primary_task, EX1, "Redundancy", SelfConsistency, 2.0, 64, pg_case(), redundancy::pg_realises_primary_task, "J q̇_PG = v"),

@@ -72,6 +72,7 @@ impl Figure for ClearanceCase {
     }
 }
 
+impl Figure for crate::strategies::Arm {}
 impl Figure for Ex2Case {}
 impl Figure for crate::strategies::RobotCase {}
 impl Figure for crate::strategies::EnergyCase {}

@@ -41,6 +41,12 @@ macro_rules! dispatch {
 }
 
 impl Redundancy for Mutant {
+    fn end_effector_position(&self, chain: &Chain, q: &[f64]) -> Answer<[f64; 3]> {
+        dispatch!(self, Redundancy, Redundancy::end_effector_position(chain, q))
+    }
+    fn end_effector_jacobian(&self, chain: &Chain, q: &[f64]) -> Answer<Mat<f64>> {
+        dispatch!(self, Redundancy, Redundancy::end_effector_jacobian(chain, q))
+    }
     fn pseudoinverse(&self, j: MatRef<'_, f64>) -> Answer<Mat<f64>> {
         dispatch!(self, Redundancy, Redundancy::pseudoinverse(j))
     }

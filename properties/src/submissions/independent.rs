@@ -317,6 +317,13 @@ fn col_len(what: &str, expected: usize, c: &Col<f64>) -> Answer<()> {
 }
 
 impl Redundancy for Independent {
+    fn end_effector_position(&self, chain: &Chain, q: &[f64]) -> Answer<[f64; 3]> {
+        Ok(frames(chain, q)?.pos[chain.dof()])
+    }
+    fn end_effector_jacobian(&self, chain: &Chain, q: &[f64]) -> Answer<Mat<f64>> {
+        let cols = frame_jacobian(chain, q)?;
+        Ok(Mat::from_fn(6, cols.len(), |r, k| cols[k][r]))
+    }
     fn pseudoinverse(&self, j: MatRef<'_, f64>) -> Answer<Mat<f64>> {
         Ok(pinv("J", j, 0.0)?.0)
     }

@@ -30,10 +30,13 @@ pub enum RedundancyMutant {
     UnnormalisedGradient,
     /// Closest point searched among the joint positions (frame origins) only.
     VerticesOnly,
+    /// Jacobian column `j` built on axis `z_{j+1}` instead of `z_j` (a DH off-by-one).
+    JacobianAxisOffByOne,
 }
 
 impl RedundancyMutant {
-    pub const ALL: [RedundancyMutant; 8] = [
+    pub const ALL: [RedundancyMutant; 9] = [
+        RedundancyMutant::JacobianAxisOffByOne,
         RedundancyMutant::PinvByTranspose,
         RedundancyMutant::NoRankTolerance,
         RedundancyMutant::NoProjector,
@@ -69,6 +72,27 @@ impl RedundancyMutant {
 }
 
 impl Redundancy for RedundancyMutant {
+    fn end_effector_position(&self, chain: &Chain, q: &[f64]) -> Answer<[f64; 3]> {
+        Oracle.end_effector_position(chain, q)
+    }
+    fn end_effector_jacobian(&self, chain: &Chain, q: &[f64]) -> Answer<Mat<f64>> {
+        let mut j = Oracle.end_effector_jacobian(chain, q)?;
+        if *self == RedundancyMutant::JacobianAxisOffByOne {
+            let f = forward_kinematics(chain, q)?;
+            let n = chain.dof();
+            for k in 0..n {
+                if chain.links()[k].joint == oracle::chain::Joint::Revolute {
+                    let z = f[(k + 1).min(n)].z();
+                    let lin = z.cross(f[n].pos - f[k].pos);
+                    for r in 0..3 {
+                        j[(r, k)] = lin[r];
+                        j[(r + 3, k)] = z[r];
+                    }
+                }
+            }
+        }
+        Ok(j)
+    }
     fn pseudoinverse(&self, j: MatRef<'_, f64>) -> Answer<Mat<f64>> {
         self.pinv(j)
     }

@@ -14,6 +14,12 @@ use oracle::redundancy::{self, RankPolicy};
 pub struct Oracle;
 
 impl Redundancy for Oracle {
+    fn end_effector_position(&self, chain: &Chain, q: &[f64]) -> Answer<[f64; 3]> {
+        Ok(oracle::kinematics::forward_kinematics(chain, q)?[chain.dof()].pos.0)
+    }
+    fn end_effector_jacobian(&self, chain: &Chain, q: &[f64]) -> Answer<Mat<f64>> {
+        Ok(oracle::kinematics::jacobian(chain, q)?)
+    }
     fn pseudoinverse(&self, j: MatRef<'_, f64>) -> Answer<Mat<f64>> {
         Ok(redundancy::pseudoinverse(j)?.matrix)
     }

@@ -22,6 +22,12 @@ fn normal_equations_pinv(j: MatRef<'_, f64>) -> Mat<f64> {
 }
 
 impl Redundancy for TypicalStudent {
+    fn end_effector_position(&self, chain: &Chain, q: &[f64]) -> Answer<[f64; 3]> {
+        crate::submissions::Oracle.end_effector_position(chain, q)
+    }
+    fn end_effector_jacobian(&self, chain: &Chain, q: &[f64]) -> Answer<Mat<f64>> {
+        crate::submissions::Oracle.end_effector_jacobian(chain, q)
+    }
     fn pseudoinverse(&self, j: MatRef<'_, f64>) -> Answer<Mat<f64>> {
         Ok(normal_equations_pinv(j))
     }

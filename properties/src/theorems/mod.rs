@@ -9,6 +9,7 @@ pub mod clearance;
 pub mod dynamics;
 pub mod energy;
 pub mod ex2;
+pub mod kinematics;
 pub mod redundancy;
 
 use crate::contract::Answer;
