@@ -12,7 +12,7 @@ fn every_mutant_is_caught_by_some_check() {
     oracle::init();
     let settings = Settings::default();
     let corpus = Mutant::all();
-    assert!(corpus.len() >= 20, "the corpus has {} mutants", corpus.len());
+    assert!(corpus.len() >= 25, "the corpus has {} mutants (at least 25 required)", corpus.len());
     let mut survivors = Vec::new();
     for m in &corpus {
         let sub: Shared = Arc::new(*m);
