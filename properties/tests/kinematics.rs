@@ -84,22 +84,9 @@ proptest! {
 /// (an off-by-one in the DH frames) is rejected, with a shrunk counterexample.
 #[test]
 fn off_by_one_axis_jacobian_is_rejected() {
-    let wrong = |chain: &Chain, q: &[f64]| {
-        let f = forward_kinematics(chain, q).unwrap();
-        let n = chain.dof();
-        let mut j = jacobian(chain, q).unwrap();
-        for k in 0..n {
-            if chain.links()[k].joint == oracle::chain::Joint::Revolute {
-                let z = f[(k + 1).min(n)].z();
-                let lin = z.cross(f[n].pos - f[k].pos);
-                for r in 0..3 {
-                    j[(r, k)] = lin[r];
-                    j[(r + 3, k)] = z[r];
-                }
-            }
-        }
-        j
-    };
+    use properties::contract::Redundancy;
+    let mutant = properties::submissions::mutants::RedundancyMutant::JacobianAxisOffByOne;
+    let wrong = |chain: &Chain, q: &[f64]| mutant.end_effector_jacobian(chain, q).unwrap();
     let found = falsify(chain_and_q(), 256, |(chain, q)| check_jacobian(chain, q, &wrong(chain, q)));
     assert!(matches!(found, Ok(Some(_))), "the wrong Jacobian passed: {found:?}");
 }
