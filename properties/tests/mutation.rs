@@ -27,12 +27,25 @@ fn every_mutant_is_caught_by_some_check() {
 
 fn never_flagged(name: &str, sub: Shared) {
     oracle::init();
-    for seed in 1..=20 {
-        let settings = Settings { seed, ..Settings::default() };
-        if let Some((check, why)) = first_failure(&sub, &settings) {
-            panic!("seed {seed}: the correct implementation {name} fails {check}:\n{why}");
-        }
-    }
+    // The 20 seeds on two worker threads (the machine has two cores).
+    let failures: Vec<String> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..2u64)
+            .map(|w| {
+                let sub = sub.clone();
+                scope.spawn(move || {
+                    (1..=20u64)
+                        .filter(|seed| seed % 2 == w)
+                        .filter_map(|seed| {
+                            let settings = Settings { seed, ..Settings::default() };
+                            first_failure(&sub, &settings).map(|(check, why)| format!("seed {seed}: {check}:\n{why}"))
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        workers.into_iter().flat_map(|w| w.join().expect("worker finished")).collect()
+    });
+    assert!(failures.is_empty(), "the correct implementation {name} is flagged:\n{}", failures.join("\n"));
 }
 
 /// False-failure rate 0: the two correct implementations pass every check over 20 seeds at

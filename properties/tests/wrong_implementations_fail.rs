@@ -103,9 +103,16 @@ fn finite_differences_reject_wrong_gradients() {
 }
 
 #[test]
+fn kinematics_theorems_reject_the_off_by_one_jacobian() {
+    let m = JacobianAxisOffByOne;
+    assert_rejected("jacobian_is_derivative_of_position", m, falsify(properties::strategies::redundant_arm(), CASES, |c| properties::theorems::kinematics::jacobian_is_derivative_of_position(&m, c)));
+    assert_rejected("kinematics_matches_oracle", m, falsify(properties::strategies::redundant_arm(), CASES, |c| properties::theorems::kinematics::kinematics_matches_oracle(&m, c)));
+}
+
+#[test]
 fn every_mutant_is_rejected_by_some_theorem() {
     // The tests above name, for each mutant, a theorem that rejects it; this keeps the list complete.
-    let covered = [PinvByTranspose, NoProjector, SwappedTaskOrder, UnrestrictedSecondTask, NoRankTolerance, VerticesOnly, EndEffectorGradient, UnnormalisedGradient];
+    let covered = [JacobianAxisOffByOne, PinvByTranspose, NoProjector, SwappedTaskOrder, UnrestrictedSecondTask, NoRankTolerance, VerticesOnly, EndEffectorGradient, UnnormalisedGradient];
     for m in RedundancyMutant::ALL {
         assert!(covered.contains(&m), "{m:?} has no test showing a theorem rejects it");
     }
