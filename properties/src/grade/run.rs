@@ -79,10 +79,13 @@ pub fn single(check: impl FnOnce() -> Result<(), TestCaseError>) -> Verdict {
     take_not_implemented();
     let result = check();
     let not_implemented = take_not_implemented();
+    let reason = |e: TestCaseError| match e {
+        TestCaseError::Fail(r) | TestCaseError::Reject(r) => r.to_string(),
+    };
     match result {
         Ok(()) => Verdict::Passed,
-        Err(e) if not_implemented => Verdict::NotImplemented { message: e.to_string() },
-        Err(e) => Verdict::Failed { message: e.to_string(), counterexample: None, figure: None },
+        Err(e) if not_implemented => Verdict::NotImplemented { message: reason(e) },
+        Err(e) => Verdict::Failed { message: reason(e), counterexample: None, figure: None },
     }
 }
 
