@@ -10,6 +10,7 @@ pub mod compare;
 pub mod config;
 pub mod contract;
 pub mod grade;
+pub mod process;
 pub mod strategies;
 pub mod submissions;
 pub mod theorems;

@@ -25,8 +25,8 @@ enum Command {
     /// Grade a bundled submission with every check and print the report.
     Grade {
         /// Which bundled submission.
-        #[arg(long, value_enum, default_value = "student")]
-        submission: Bundled,
+        #[arg(long, value_enum)]
+        submission: Option<Bundled>,
         /// Also write Gradescope's results.json here.
         #[arg(long)]
         results: Option<PathBuf>,
@@ -39,6 +39,17 @@ enum Command {
         /// Write an SVG drawing of every failing planar counterexample into this folder.
         #[arg(long)]
         figures: Option<PathBuf>,
+        /// Grade a child process speaking the protocol (run by `sh -c`) instead of a bundled
+        /// submission.
+        #[arg(long, conflicts_with = "submission")]
+        cmd: Option<String>,
+        /// Per-request timeout of the child process, in seconds.
+        #[arg(long, default_value_t = 10.0)]
+        timeout: f64,
+        /// Time budget of one check, in seconds (default 20 in process, 300 with --cmd,
+        /// where every call is a round trip).
+        #[arg(long)]
+        budget: Option<f64>,
     },
     /// Solve an exercise of the exam from its fixture (or another fixture of the same schema).
     Exam {
@@ -57,6 +68,8 @@ enum Command {
         #[arg(long)]
         svg: Option<PathBuf>,
     },
+    /// Serve the oracle over the process protocol (JSON-RPC 2.0, one object per line).
+    Serve,
     /// Evaluate the dynamics of a robot at given states: one JSON document on stdin
     /// (`{"robot": …, "states": […]}`), one on stdout (`{"results": […], "warnings": […]}`);
     /// see `oracle::eval` for the schema.
@@ -73,7 +86,13 @@ enum Bundled {
     Independent,
 }
 
-fn grade(submission: Bundled, results: Option<PathBuf>, seed: Option<u64>, points: Option<PathBuf>, figures: Option<PathBuf>) -> Result<String, String> {
+/// What to grade: a bundled submission or a child process.
+enum Target {
+    Bundled(Bundled),
+    Process { cmd: String, timeout: f64 },
+}
+
+fn grade(target: Target, results: Option<PathBuf>, seed: Option<u64>, points: Option<PathBuf>, figures: Option<PathBuf>, budget: Option<f64>) -> Result<String, String> {
     use properties::grade::{self, Points, Settings, Shared};
     use std::io::IsTerminal;
     let points = match points {
@@ -84,10 +103,22 @@ fn grade(submission: Bundled, results: Option<PathBuf>, seed: Option<u64>, point
     if let Some(seed) = seed {
         settings.seed = seed;
     }
-    let (name, sub): (&str, Shared) = match submission {
-        Bundled::Student => ("typical student", std::sync::Arc::new(properties::submissions::student::TypicalStudent)),
-        Bundled::Oracle => ("oracle", std::sync::Arc::new(properties::submissions::Oracle)),
-        Bundled::Independent => ("independent", std::sync::Arc::new(properties::submissions::Independent)),
+    let budget = budget.unwrap_or(if matches!(target, Target::Process { .. }) { 300.0 } else { 20.0 });
+    if !(budget > 0.0 && budget.is_finite()) {
+        return Err(format!("--budget must be a positive number of seconds, got {budget}"));
+    }
+    settings.time_budget = std::time::Duration::from_secs_f64(budget);
+    let (name, sub): (String, Shared) = match target {
+        Target::Bundled(Bundled::Student) => ("typical student".into(), std::sync::Arc::new(properties::submissions::student::TypicalStudent)),
+        Target::Bundled(Bundled::Oracle) => ("oracle".into(), std::sync::Arc::new(properties::submissions::Oracle)),
+        Target::Bundled(Bundled::Independent) => ("independent".into(), std::sync::Arc::new(properties::submissions::Independent)),
+        Target::Process { cmd, timeout } => {
+            if !(timeout > 0.0 && timeout.is_finite()) {
+                return Err(format!("--timeout must be a positive number of seconds, got {timeout}"));
+            }
+            let child = properties::process::client::ProcessSubmission::new(&cmd, std::time::Duration::from_secs_f64(timeout))?;
+            (format!("process `{cmd}`"), std::sync::Arc::new(child))
+        }
     };
     // The submission's panics are reported as results; keep their noise off the terminal.
     std::panic::set_hook(Box::new(|_| {}));
@@ -221,8 +252,19 @@ fn run(cli: Cli) -> Result<String, String> {
     oracle::init();
     let (exercise, fixture, json) = match cli.command {
         Some(Command::Eval) => return eval(),
-        None => return grade(Bundled::Student, None, None, None, None),
-        Some(Command::Grade { submission, results, seed, points, figures }) => return grade(submission, results, seed, points, figures),
+        None => return grade(Target::Bundled(Bundled::Student), None, None, None, None, None),
+        Some(Command::Serve) => {
+            let stdin = std::io::stdin();
+            properties::process::server::serve(&properties::submissions::Oracle, stdin.lock(), std::io::stdout().lock()).map_err(|e| format!("serve: {e}"))?;
+            return Ok(String::new());
+        }
+        Some(Command::Grade { submission, results, seed, points, figures, cmd, timeout, budget }) => {
+            let target = match cmd {
+                Some(cmd) => Target::Process { cmd, timeout },
+                None => Target::Bundled(submission.unwrap_or(Bundled::Student)),
+            };
+            return grade(target, results, seed, points, figures, budget);
+        }
         Some(Command::Exam { exercise, fixture: _, json, variant: Some(seed), .. }) => return variant(exercise, seed, json),
         Some(Command::Exam { exercise, fixture, json, variant: None, svg }) => {
             if let Some(path) = svg {

@@ -1,0 +1,249 @@
+//! The client side: a child process that speaks the protocol, as a [`Submission`].
+//!
+//! Every contract method becomes one request; a JSON-RPC error `-32601` is "not
+//! implemented". A child that crashes, hangs past the per-request timeout, writes garbage or
+//! exits is reported as a failure of that call; it is killed and restarted for the next one.
+//! The child gets a clean environment and its own empty working directory, and is told only
+//! what each request needs.
+
+use super::wire::*;
+use crate::contract::{Answer, ClearanceAnswer, Dynamics, EnergyDecrease, Ex2Model, Ex2Parameters, Redundancy, Unavailable};
+use faer::{Col, Mat, MatRef};
+use oracle::chain::Chain;
+use oracle::clearance::Obstacle;
+use oracle::dynamics::Robot;
+use serde_json::{json, Value};
+use std::io::{BufRead, BufReader, Write};
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::mpsc::{Receiver, RecvTimeoutError};
+use std::sync::Mutex;
+use std::time::Duration;
+
+struct Running {
+    child: Child,
+    stdin: ChildStdin,
+    lines: Receiver<String>,
+    next_id: u64,
+}
+
+/// A submission living in another process.
+pub struct ProcessSubmission {
+    command: String,
+    timeout: Duration,
+    workdir: std::path::PathBuf,
+    running: Mutex<Option<Running>>,
+}
+
+impl ProcessSubmission {
+    /// `command` is run by `sh -c`; each request must be answered within `timeout`.
+    pub fn new(command: &str, timeout: Duration) -> Result<Self, String> {
+        let workdir = std::env::temp_dir().join(format!("midterm-child-{}-{}", std::process::id(), command.len()));
+        std::fs::create_dir_all(&workdir).map_err(|e| format!("cannot create the child's folder {}: {e}", workdir.display()))?;
+        Ok(ProcessSubmission { command: command.to_string(), timeout, workdir, running: Mutex::new(None) })
+    }
+
+    fn start(&self) -> Result<Running, String> {
+        let mut child = Command::new("sh")
+            .arg("-c")
+            .arg(&self.command)
+            .env_clear()
+            .env("PATH", std::env::var_os("PATH").unwrap_or_default())
+            .current_dir(&self.workdir)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .map_err(|e| format!("cannot start `{}`: {e}", self.command))?;
+        let stdin = child.stdin.take().ok_or("no stdin")?;
+        let stdout = child.stdout.take().ok_or("no stdout")?;
+        let (tx, lines) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stdout).lines() {
+                match line {
+                    Ok(l) => {
+                        if tx.send(l).is_err() {
+                            break;
+                        }
+                    }
+                    Err(_) => break,
+                }
+            }
+        });
+        Ok(Running { child, stdin, lines, next_id: 1 })
+    }
+
+    /// One request: its `result`, or why there is none.
+    pub fn call(&self, method: &str, params: Value) -> Answer<Value> {
+        let mut guard = self.running.lock().unwrap_or_else(|p| p.into_inner());
+        if guard.is_none() {
+            *guard = Some(self.start().map_err(Unavailable::Failed)?);
+        }
+        let run = guard.as_mut().expect("started");
+        let id = run.next_id;
+        run.next_id += 1;
+        let request = json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params});
+        let fail = |guard: &mut Option<Running>, why: String| {
+            if let Some(mut r) = guard.take() {
+                let _ = r.child.kill();
+                let _ = r.child.wait();
+            }
+            Err(Unavailable::Failed(why))
+        };
+        if writeln!(run.stdin, "{request}").and_then(|_| run.stdin.flush()).is_err() {
+            return fail(&mut guard, format!("{method}: the child process exited (it will be restarted)"));
+        }
+        let line = match run.lines.recv_timeout(self.timeout) {
+            Ok(l) => l,
+            Err(RecvTimeoutError::Timeout) => return fail(&mut guard, format!("{method}: no answer within {:.1} s (the child was killed and will be restarted)", self.timeout.as_secs_f64())),
+            Err(RecvTimeoutError::Disconnected) => return fail(&mut guard, format!("{method}: the child process exited before answering (it will be restarted)")),
+        };
+        let reply: Value = match serde_json::from_str(&line) {
+            Ok(v) => v,
+            Err(e) => return fail(&mut guard, format!("{method}: malformed JSON from the child ({e}): {}", line.chars().take(200).collect::<String>())),
+        };
+        if reply["id"] != json!(id) {
+            return fail(&mut guard, format!("{method}: reply with id {} to request {id}", reply["id"]));
+        }
+        if let Some(err) = reply.get("error") {
+            if err["code"] == json!(-32601) {
+                return Err(Unavailable::NotImplemented);
+            }
+            return Err(Unavailable::Failed(format!("{method}: {}", err["message"].as_str().unwrap_or("error without message"))));
+        }
+        reply.get("result").cloned().ok_or_else(|| Unavailable::Failed(format!("{method}: reply without result")))
+    }
+}
+
+impl Drop for ProcessSubmission {
+    fn drop(&mut self) {
+        if let Some(mut r) = self.running.lock().unwrap_or_else(|p| p.into_inner()).take() {
+            let _ = r.child.kill();
+            let _ = r.child.wait();
+        }
+        let _ = std::fs::remove_dir_all(&self.workdir);
+    }
+}
+
+fn bad(method: &str, why: String) -> Unavailable {
+    Unavailable::Failed(format!("{method}: unusable result: {why}"))
+}
+
+impl ProcessSubmission {
+    fn mat(&self, method: &str, params: Value) -> Answer<Mat<f64>> {
+        read_mat(&self.call(method, params)?).map_err(|e| bad(method, e))
+    }
+    fn vec(&self, method: &str, params: Value) -> Answer<Vec<f64>> {
+        read_vec(&self.call(method, params)?).map_err(|e| bad(method, e))
+    }
+    fn col(&self, method: &str, params: Value) -> Answer<Col<f64>> {
+        read_col(&self.call(method, params)?).map_err(|e| bad(method, e))
+    }
+}
+
+impl Redundancy for ProcessSubmission {
+    fn end_effector_position(&self, c: &Chain, q: &[f64]) -> Answer<[f64; 3]> {
+        let m = "redundancy.end_effector_position";
+        let v = self.vec(m, json!({"chain": chain(c), "q": q}))?;
+        v.try_into().map_err(|v: Vec<f64>| bad(m, format!("{} entries, expected 3", v.len())))
+    }
+    fn end_effector_jacobian(&self, c: &Chain, q: &[f64]) -> Answer<Mat<f64>> {
+        self.mat("redundancy.end_effector_jacobian", json!({"chain": chain(c), "q": q}))
+    }
+    fn pseudoinverse(&self, j: MatRef<'_, f64>) -> Answer<Mat<f64>> {
+        self.mat("redundancy.pseudoinverse", json!({"j": mat(j)}))
+    }
+    fn projected_gradient(&self, j: MatRef<'_, f64>, v: &Col<f64>, alpha: f64, grad: &Col<f64>) -> Answer<Col<f64>> {
+        self.col("redundancy.projected_gradient", json!({"j": mat(j), "v": col(v), "alpha": alpha, "grad": col(grad)}))
+    }
+    fn task_priority(&self, j1: MatRef<'_, f64>, v1: &Col<f64>, j2: MatRef<'_, f64>, v2: &Col<f64>) -> Answer<Col<f64>> {
+        self.col("redundancy.task_priority", json!({"j1": mat(j1), "v1": col(v1), "j2": mat(j2), "v2": col(v2)}))
+    }
+    fn clearance(&self, c: &Chain, q: &[f64], o: &Obstacle) -> Answer<ClearanceAnswer> {
+        let m = "redundancy.clearance";
+        let v = self.call(m, json!({"chain": chain(c), "q": q, "obstacle": obstacle(o)}))?;
+        let p = read_vec(&v["closest_point"]).map_err(|e| bad(m, e))?;
+        Ok(ClearanceAnswer {
+            clearance: v["clearance"].as_f64().ok_or_else(|| bad(m, "clearance is not a number".into()))?,
+            closest_point: p.try_into().map_err(|p: Vec<f64>| bad(m, format!("closest_point has {} entries", p.len())))?,
+            gradient: read_col(&v["gradient"]).map_err(|e| bad(m, e))?,
+        })
+    }
+}
+
+impl Dynamics for ProcessSubmission {
+    fn inverse_dynamics(&self, r: &Robot, q: &[f64], dq: &[f64], ddq: &[f64], gravity: bool, wrench: Option<[f64; 6]>) -> Answer<Vec<f64>> {
+        self.vec("dynamics.inverse_dynamics", json!({"robot": robot(r), "q": q, "dq": dq, "ddq": ddq, "gravity": gravity, "wrench": wrench}))
+    }
+    fn inertia_matrix(&self, r: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
+        self.mat("dynamics.inertia_matrix", json!({"robot": robot(r), "q": q}))
+    }
+    fn velocity_terms(&self, r: &Robot, q: &[f64], dq: &[f64]) -> Answer<Vec<f64>> {
+        self.vec("dynamics.velocity_terms", json!({"robot": robot(r), "q": q, "dq": dq}))
+    }
+    fn gravity_terms(&self, r: &Robot, q: &[f64]) -> Answer<Vec<f64>> {
+        self.vec("dynamics.gravity_terms", json!({"robot": robot(r), "q": q}))
+    }
+    fn factorization(&self, r: &Robot, q: &[f64], dq: &[f64]) -> Answer<Mat<f64>> {
+        self.mat("dynamics.factorization", json!({"robot": robot(r), "q": q, "dq": dq}))
+    }
+    fn jacobian(&self, r: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
+        self.mat("dynamics.jacobian", json!({"robot": robot(r), "q": q}))
+    }
+    fn energy(&self, r: &Robot, q: &[f64], dq: &[f64]) -> Answer<(f64, f64)> {
+        let m = "dynamics.energy";
+        let v = self.call(m, json!({"robot": robot(r), "q": q, "dq": dq}))?;
+        match (v["kinetic"].as_f64(), v["potential"].as_f64()) {
+            (Some(t), Some(u)) => Ok((t, u)),
+            _ => Err(bad(m, format!("expected {{kinetic, potential}}, got {v}"))),
+        }
+    }
+}
+
+impl Ex2Model for ProcessSubmission {
+    fn coefficients(&self, p: &Ex2Parameters) -> Answer<Vec<f64>> {
+        self.vec("ex2.coefficients", json!({"parameters": p}))
+    }
+    fn regressor(&self, p: &Ex2Parameters, q: [f64; 2], dq: [f64; 2], ddq: [f64; 2]) -> Answer<Mat<f64>> {
+        self.mat("ex2.regressor", json!({"parameters": p, "q": q, "dq": dq, "ddq": ddq}))
+    }
+    fn inertia_matrix(&self, p: &Ex2Parameters, q: [f64; 2]) -> Answer<Mat<f64>> {
+        self.mat("ex2.inertia_matrix", json!({"parameters": p, "q": q}))
+    }
+    fn velocity_terms(&self, p: &Ex2Parameters, q: [f64; 2], dq: [f64; 2]) -> Answer<Vec<f64>> {
+        self.vec("ex2.velocity_terms", json!({"parameters": p, "q": q, "dq": dq}))
+    }
+    fn factorization(&self, p: &Ex2Parameters, q: [f64; 2], dq: [f64; 2]) -> Answer<Mat<f64>> {
+        self.mat("ex2.factorization", json!({"parameters": p, "q": q, "dq": dq}))
+    }
+    fn gravity_terms(&self, p: &Ex2Parameters, q: [f64; 2]) -> Answer<Vec<f64>> {
+        self.vec("ex2.gravity_terms", json!({"parameters": p, "q": q}))
+    }
+    fn desired_torque(&self, p: &Ex2Parameters, t: f64) -> Answer<Vec<f64>> {
+        self.vec("ex2.desired_torque", json!({"parameters": p, "t": t}))
+    }
+    fn equilibria(&self, p: &Ex2Parameters) -> Answer<Vec<[f64; 2]>> {
+        let m = "ex2.equilibria";
+        let v = self.call(m, json!({"parameters": p}))?;
+        let rows = read_mat(&v).map_err(|e| bad(m, e))?;
+        if rows.nrows() > 0 && rows.ncols() != 2 {
+            return Err(bad(m, format!("equilibria have {} coordinates, expected 2", rows.ncols())));
+        }
+        Ok((0..rows.nrows()).map(|i| [rows[(i, 0)], rows[(i, 1)]]).collect())
+    }
+    fn balancing(&self, p: &Ex2Parameters) -> Answer<Ex2Parameters> {
+        let m = "ex2.balancing";
+        serde_json::from_value(self.call(m, json!({"parameters": p}))?).map_err(|e| bad(m, e.to_string()))
+    }
+    fn tip_acceleration(&self, p: &Ex2Parameters, q: [f64; 2], force: [f64; 2]) -> Answer<Vec<f64>> {
+        self.vec("ex2.tip_acceleration", json!({"parameters": p, "q": q, "force": force}))
+    }
+}
+
+impl EnergyDecrease for ProcessSubmission {
+    fn fastest_energy_decrease(&self, r: &Robot, q: &[f64], dq: &[f64], bounds: &[f64]) -> Answer<Vec<f64>> {
+        self.vec("energy.fastest_energy_decrease", json!({"robot": robot(r), "q": q, "dq": dq, "bounds": bounds}))
+    }
+    fn energy_decrease_at_rest(&self, r: &Robot, q: &[f64], bounds: &[f64]) -> Answer<Vec<f64>> {
+        self.vec("energy.energy_decrease_at_rest", json!({"robot": robot(r), "q": q, "bounds": bounds}))
+    }
+}

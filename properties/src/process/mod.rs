@@ -1,0 +1,10 @@
+//! Grading outside the workspace: a JSON-RPC 2.0 protocol, one JSON object per line on
+//! stdin/stdout, whose methods mirror the contract's methods one to one
+//! (`redundancy.projected_gradient`, `dynamics.inverse_dynamics`, `ex2.equilibria`, …).
+//! Matrices are arrays of rows; robots use the `eval` schema; an unknown method is
+//! "not implemented" (error `-32601`). [`server`] answers with any submission
+//! (`midterm serve` with the oracle); [`client::ProcessSubmission`] grades a child process.
+
+pub mod client;
+pub mod server;
+pub mod wire;

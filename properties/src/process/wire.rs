@@ -1,0 +1,74 @@
+//! The wire format of the process protocol: JSON values for the contract's inputs and
+//! outputs (matrices as arrays of rows, robots in the `eval` schema).
+
+use faer::{Col, Mat};
+use oracle::chain::Chain;
+use oracle::clearance::Obstacle;
+use oracle::dynamics::Robot;
+use serde_json::{json, Value};
+
+pub fn mat(m: faer::MatRef<'_, f64>) -> Value {
+    Value::Array((0..m.nrows()).map(|i| Value::Array((0..m.ncols()).map(|j| json!(m[(i, j)])).collect())).collect())
+}
+
+pub fn col(c: &Col<f64>) -> Value {
+    Value::Array(c.iter().map(|x| json!(x)).collect())
+}
+
+/// A robot in the `eval` schema (`lenient: true`, so published sets round-trip).
+pub fn robot(r: &Robot) -> Value {
+    let links: Vec<Value> = r
+        .chain()
+        .links()
+        .iter()
+        .zip(r.bodies())
+        .map(|(l, b)| json!({"type": l.joint, "alpha": l.alpha, "a": l.a, "d": l.d, "theta": l.theta, "mass": b.mass, "com": b.com, "inertia": b.inertia}))
+        .collect();
+    json!({"gravity": r.gravity(), "links": links, "lenient": true})
+}
+
+pub fn chain(c: &Chain) -> Value {
+    serde_json::to_value(c).expect("a chain serialises")
+}
+
+pub fn obstacle(o: &Obstacle) -> Value {
+    json!({"center": o.center.0, "radius": o.radius})
+}
+
+/// Reads a matrix; `Err` names what is wrong.
+pub fn read_mat(v: &Value) -> Result<Mat<f64>, String> {
+    let rows = v.as_array().ok_or("expected a matrix (array of rows)")?;
+    let data: Vec<Vec<f64>> = rows.iter().map(read_vec).collect::<Result<_, _>>()?;
+    let ncols = data.first().map(|r| r.len()).unwrap_or(0);
+    if data.iter().any(|r| r.len() != ncols) {
+        return Err("matrix rows of different lengths".into());
+    }
+    Ok(Mat::from_fn(data.len(), ncols, |i, j| data[i][j]))
+}
+
+pub fn read_vec(v: &Value) -> Result<Vec<f64>, String> {
+    v.as_array().ok_or("expected an array of numbers")?.iter().map(|x| x.as_f64().ok_or_else(|| format!("expected a number, got {x}"))).collect()
+}
+
+pub fn read_col(v: &Value) -> Result<Col<f64>, String> {
+    let x = read_vec(v)?;
+    Ok(Col::from_fn(x.len(), |i| x[i]))
+}
+
+pub fn read_robot(v: &Value) -> Result<Robot, String> {
+    let spec = oracle::spec::RobotSpec::from_json("robot", v.clone()).map_err(|e| e.to_string())?;
+    spec.robot().map(|(r, _)| r).map_err(|e| e.to_string())
+}
+
+pub fn read_chain(v: &Value) -> Result<Chain, String> {
+    serde_json::from_value(v.clone()).map_err(|e| format!("chain: {e}"))
+}
+
+pub fn read_obstacle(v: &Value) -> Result<Obstacle, String> {
+    let c = read_vec(&v["center"])?;
+    if c.len() != 3 {
+        return Err("obstacle.center: expected 3 numbers".into());
+    }
+    let r = v["radius"].as_f64().ok_or("obstacle.radius: expected a number")?;
+    Obstacle::new(oracle::vec3::Vec3([c[0], c[1], c[2]]), r).map_err(|e| e.to_string())
+}
