@@ -238,3 +238,23 @@ fn exercise2_has_six_base_parameters() {
         assert!(max_abs_diff(&mat_vec(&yb, &beta), &tau) < 1e-10);
     }
 }
+
+/// `∂g/∂q` by AD is the Hessian of `U`: symmetric, and equal to central differences of `g`.
+#[test]
+fn gravity_jacobian_is_the_symmetric_derivative_of_g() {
+    let robot = Ex2::sample().robot();
+    let q = [0.4, -1.1];
+    let (g, jac) = oracle::dynamics::gravity_jacobian(&robot, &q).unwrap();
+    assert_eq!(g, oracle::dynamics::gravity_terms(&robot, &q).unwrap());
+    let h = 1e-6;
+    for k in 0..2 {
+        let (mut qp, mut qm) = (q, q);
+        qp[k] += h;
+        qm[k] -= h;
+        let (gp, gm) = (oracle::dynamics::gravity_terms(&robot, &qp).unwrap(), oracle::dynamics::gravity_terms(&robot, &qm).unwrap());
+        for i in 0..2 {
+            assert!((jac[(i, k)] - (gp[i] - gm[i]) / (2.0 * h)).abs() < 1e-6, "∂g_{i}/∂q_{k}");
+        }
+    }
+    assert!((jac[(0, 1)] - jac[(1, 0)]).abs() < 1e-12, "∂g/∂q = ∂²U/∂q² is symmetric");
+}

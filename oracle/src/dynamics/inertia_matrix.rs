@@ -125,6 +125,26 @@ pub fn gravity_terms(robot: &Robot, q: &[f64]) -> Result<Vec<f64>> {
     Ok(rnea_unchecked(robot, q, None, None, robot.gravity(), None))
 }
 
+/// `g(q)` and its exact Jacobian `∂g/∂q` (the Hessian of `U`, symmetric): column `k` is the
+/// derivative part of `NE(q + ε e_k, 0, 0)` on dual numbers (forward-mode AD, `n` passes).
+pub fn gravity_jacobian(robot: &Robot, q: &[f64]) -> Result<(Vec<f64>, Mat<f64>)> {
+    robot.chain().check_joints("q", q)?;
+    let n = robot.dof();
+    let mut g = vec![0.0; n];
+    let mut jac = Mat::zeros(n, n);
+    let mut dir = vec![0.0; n];
+    for k in 0..n {
+        dir[k] = 1.0;
+        let tau = rnea_unchecked(robot, &crate::scalar::seed(q, &dir), None, None, robot.gravity(), None);
+        dir[k] = 0.0;
+        for i in 0..n {
+            jac[(i, k)] = tau[i].eps;
+            g[i] = tau[i].re;
+        }
+    }
+    Ok((g, jac))
+}
+
 /// Centrifugal and Coriolis terms `c(q, q̇) = NE_0(q, q̇, 0)` (quadratic in `q̇`).
 pub fn velocity_terms(robot: &Robot, q: &[f64], dq: &[f64]) -> Result<Vec<f64>> {
     robot.chain().check_joints("q", q)?;

@@ -41,7 +41,7 @@ pub use christoffel::{
     inertia_matrix_rate, mdot, ChristoffelSymbols,
 };
 pub use energy::{energy, kinetic_energy, potential_energy, potential_energy_gradient, Energy};
-pub use inertia_matrix::{crba, gravity_terms, inertia_matrix, velocity_terms};
+pub use inertia_matrix::{crba, gravity_jacobian, gravity_terms, inertia_matrix, velocity_terms};
 pub use newton_euler::{inverse_dynamics, rnea, Gravity, Wrench};
 pub use robot::Robot;
 pub use simulate::{forward_dynamics, simulate, Trajectory};

@@ -12,7 +12,7 @@
 use super::answers::Answers;
 use super::ex2::{self, closed_form::Ex2Parameters};
 use super::fixture::{parse_toml, Angle};
-use crate::dynamics::{self, Gravity, Robot};
+use crate::dynamics::{self, Robot};
 use crate::error::{ensure_finite, ensure_len, OracleError, Result};
 use faer::Col;
 use serde::Deserialize;
@@ -147,7 +147,9 @@ pub fn max_abs_gravity(robot: &Robot, starts: usize) -> Result<Vec<f64>> {
             let mut value = dynamics::gravity_terms(robot, &q)?[i].abs();
             let mut step = 0.5;
             for _ in 0..200 {
-                let grad = gravity_gradient(robot, &q, i);
+                // ∂|g_i|/∂q = sign(g_i) · row i of ∂g/∂q (exact, by AD).
+                let (g, jac) = dynamics::gravity_jacobian(robot, &q)?;
+                let grad: Vec<f64> = (0..n).map(|k| jac[(i, k)] * g[i].signum()).collect();
                 let norm = grad.iter().map(|x| x * x).sum::<f64>().sqrt();
                 if norm < 1e-13 {
                     break;
@@ -169,19 +171,6 @@ pub fn max_abs_gravity(robot: &Robot, starts: usize) -> Result<Vec<f64>> {
         }
     }
     Ok(best)
-}
-
-/// `∂|g_i|/∂q` by forward-mode AD through Newton–Euler.
-fn gravity_gradient(robot: &Robot, q: &[f64], i: usize) -> Vec<f64> {
-    let n = robot.dof();
-    let zero = vec![crate::scalar::dual(0.0, 0.0); n];
-    (0..n)
-        .map(|k| {
-            let dir: Vec<f64> = (0..n).map(|j| if j == k { 1.0 } else { 0.0 }).collect();
-            let tau = dynamics::rnea(robot, &crate::scalar::seed(q, &dir), &zero, &zero, Gravity::On, None).expect("lengths match");
-            tau[i].eps * tau[i].re.signum()
-        })
-        .collect()
 }
 
 /// i) The torque minimising `Ė = q̇ᵀτ` under `|τ_i| ≤ T_i`: `τ_i = −T_i sign q̇_i`, and

@@ -129,12 +129,12 @@ pub fn equilibria(robot: &Robot, grid: usize) -> Result<Vec<Equilibrium>> {
         for j in 0..grid {
             let mut q = [-PI + (i as f64 + 0.5) * 2.0 * PI / grid as f64, -PI + (j as f64 + 0.5) * 2.0 * PI / grid as f64];
             for _ in 0..50 {
-                let (g, dg) = gravity_and_jacobian(robot, q);
-                let det = dg[0][0] * dg[1][1] - dg[0][1] * dg[1][0];
+                let (g, dg) = dynamics::gravity_jacobian(robot, &q)?;
+                let det = dg[(0, 0)] * dg[(1, 1)] - dg[(0, 1)] * dg[(1, 0)];
                 if det.abs() < 1e-14 * scale * scale {
                     break;
                 }
-                let step = [(dg[1][1] * g[0] - dg[0][1] * g[1]) / det, (-dg[1][0] * g[0] + dg[0][0] * g[1]) / det];
+                let step = [(dg[(1, 1)] * g[0] - dg[(0, 1)] * g[1]) / det, (-dg[(1, 0)] * g[0] + dg[(0, 0)] * g[1]) / det];
                 q = [q[0] - step[0], q[1] - step[1]];
                 if step[0].abs() + step[1].abs() < 1e-14 {
                     break;
@@ -160,23 +160,6 @@ pub fn equilibria(robot: &Robot, grid: usize) -> Result<Vec<Equilibrium>> {
             Equilibrium { q, family, residual: (g[0] * g[0] + g[1] * g[1]).sqrt() }
         })
         .collect())
-}
-
-/// `g(q)` and its exact Jacobian `∂g/∂q` (two dual Newton–Euler passes).
-fn gravity_and_jacobian(robot: &Robot, q: [f64; 2]) -> ([f64; 2], [[f64; 2]; 2]) {
-    let zero = [crate::scalar::dual(0.0, 0.0); 2];
-    let mut dg = [[0.0; 2]; 2];
-    let mut g = [0.0; 2];
-    for k in 0..2 {
-        let dir = if k == 0 { [1.0, 0.0] } else { [0.0, 1.0] };
-        let qd = crate::scalar::seed(&q, &dir);
-        let tau = dynamics::rnea(robot, &qd, &zero, &zero, Gravity::On, None).expect("lengths match");
-        for i in 0..2 {
-            dg[i][k] = tau[i].eps;
-            g[i] = tau[i].re;
-        }
-    }
-    (g, dg)
 }
 
 /// Everything Exercise 2 asks, at the fixture's data.
