@@ -1,0 +1,1 @@
+//! `multibody_dynamics` 0.4 adapter (to be written).

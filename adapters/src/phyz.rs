@@ -1,0 +1,1 @@
+//! `phyz-rigid` 0.4 adapter (to be written).
