@@ -4,7 +4,9 @@
 //! implemented". A child that crashes, hangs past the per-request timeout, writes garbage or
 //! exits is reported as a failure of that call; it is killed and restarted for the next one.
 //! The child gets a clean environment and its own empty working directory, and is told only
-//! what each request needs.
+//! what each request needs. Its stderr is captured: the lines it wrote during a failed call
+//! (a Python traceback, say) are appended to that call's failure message, so they reach the
+//! report.
 
 use super::wire::*;
 use crate::contract::{Answer, ClearanceAnswer, Dynamics, EnergyDecrease, Ex2Model, Ex2Parameters, Redundancy, Unavailable};
@@ -23,7 +25,56 @@ struct Running {
     child: Child,
     stdin: ChildStdin,
     lines: Receiver<String>,
+    stderr: std::sync::Arc<Mutex<StderrLog>>,
     next_id: u64,
+}
+
+impl Running {
+    /// Kills the child and everything it started (its process group, on Unix) and reaps it,
+    /// so that no zombie or orphan is left.
+    fn terminate(mut self) {
+        #[cfg(unix)]
+        if let Ok(pid) = i32::try_from(self.child.id()) {
+            // SAFETY: kill(2) with a negative pid signals the process group the child leads
+            // (it was started with `process_group(0)`); it touches no memory of ours.
+            unsafe {
+                libc::kill(-pid, libc::SIGKILL);
+            }
+        }
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// The most recent lines of the child's stderr, numbered from its start.
+#[derive(Default)]
+struct StderrLog {
+    lines: std::collections::VecDeque<String>,
+    /// Number of lines read so far.
+    count: u64,
+    /// The child's stderr reached end of file.
+    closed: bool,
+}
+
+impl StderrLog {
+    const KEEP: usize = 40;
+    const WIDTH: usize = 300;
+
+    fn push(&mut self, line: String) {
+        if self.lines.len() == Self::KEEP {
+            self.lines.pop_front();
+        }
+        self.lines.push_back(line.chars().take(Self::WIDTH).collect());
+        self.count += 1;
+    }
+
+    /// The kept lines numbered `≥ since`, at most the last `max`.
+    fn since(&self, since: u64, max: usize) -> Vec<String> {
+        let first_kept = self.count - self.lines.len() as u64;
+        let skip = since.saturating_sub(first_kept) as usize;
+        let new: Vec<String> = self.lines.iter().skip(skip).cloned().collect();
+        new[new.len().saturating_sub(max)..].to_vec()
+    }
 }
 
 /// A submission living in another process.
@@ -43,7 +94,10 @@ impl ProcessSubmission {
     }
 
     fn start(&self) -> Result<Running, String> {
-        let mut child = Command::new("sh")
+        let mut command = Command::new("sh");
+        #[cfg(unix)]
+        std::os::unix::process::CommandExt::process_group(&mut command, 0);
+        let mut child = command
             .arg("-c")
             .arg(&self.command)
             .env_clear()
@@ -51,11 +105,20 @@ impl ProcessSubmission {
             .current_dir(&self.workdir)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
+            .stderr(Stdio::piped())
             .spawn()
             .map_err(|e| format!("cannot start `{}`: {e}", self.command))?;
         let stdin = child.stdin.take().ok_or("no stdin")?;
         let stdout = child.stdout.take().ok_or("no stdout")?;
+        let child_stderr = child.stderr.take().ok_or("no stderr")?;
+        let stderr = std::sync::Arc::new(Mutex::new(StderrLog::default()));
+        let log = stderr.clone();
+        std::thread::spawn(move || {
+            for line in BufReader::new(child_stderr).lines().map_while(Result::ok) {
+                log.lock().unwrap_or_else(|p| p.into_inner()).push(line);
+            }
+            log.lock().unwrap_or_else(|p| p.into_inner()).closed = true;
+        });
         let (tx, lines) = std::sync::mpsc::channel();
         std::thread::spawn(move || {
             for line in BufReader::new(stdout).lines() {
@@ -69,40 +132,62 @@ impl ProcessSubmission {
                 }
             }
         });
-        Ok(Running { child, stdin, lines, next_id: 1 })
+        Ok(Running { child, stdin, lines, stderr, next_id: 1 })
     }
 
-    /// One request: its `result`, or why there is none.
+    /// One request: its `result`, or why there is none (with what the child wrote to
+    /// stderr meanwhile).
     pub fn call(&self, method: &str, params: Value) -> Answer<Value> {
         let mut guard = self.running.lock().unwrap_or_else(|p| p.into_inner());
         if guard.is_none() {
             *guard = Some(self.start().map_err(Unavailable::Failed)?);
         }
+        let run = guard.as_ref().expect("started");
+        let (log, mark) = (run.stderr.clone(), run.stderr.lock().unwrap_or_else(|p| p.into_inner()).count);
+        let answer = Self::exchange(&mut guard, self.timeout, method, params);
+        match answer {
+            Err(Unavailable::Failed(why)) => {
+                // A child that died may still be flushing its stderr: wait for its end, briefly.
+                let deadline = std::time::Instant::now() + Duration::from_millis(500);
+                while guard.is_none() && !log.lock().unwrap_or_else(|p| p.into_inner()).closed && std::time::Instant::now() < deadline {
+                    std::thread::sleep(Duration::from_millis(5));
+                }
+                let lines = log.lock().unwrap_or_else(|p| p.into_inner()).since(mark, 12);
+                if lines.is_empty() {
+                    Err(Unavailable::Failed(why))
+                } else {
+                    Err(Unavailable::Failed(format!("{why}\nthe child's stderr meanwhile:\n  | {}", lines.join("\n  | "))))
+                }
+            }
+            other => other,
+        }
+    }
+
+    fn exchange(guard: &mut std::sync::MutexGuard<'_, Option<Running>>, timeout: Duration, method: &str, params: Value) -> Answer<Value> {
         let run = guard.as_mut().expect("started");
         let id = run.next_id;
         run.next_id += 1;
         let request = json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params});
-        let fail = |guard: &mut Option<Running>, why: String| {
-            if let Some(mut r) = guard.take() {
-                let _ = r.child.kill();
-                let _ = r.child.wait();
+        let fail = |guard: &mut std::sync::MutexGuard<'_, Option<Running>>, why: String| {
+            if let Some(r) = guard.take() {
+                r.terminate();
             }
             Err(Unavailable::Failed(why))
         };
         if writeln!(run.stdin, "{request}").and_then(|_| run.stdin.flush()).is_err() {
-            return fail(&mut guard, format!("{method}: the child process exited (it will be restarted)"));
+            return fail(guard, format!("{method}: the child process exited (it will be restarted)"));
         }
-        let line = match run.lines.recv_timeout(self.timeout) {
+        let line = match run.lines.recv_timeout(timeout) {
             Ok(l) => l,
-            Err(RecvTimeoutError::Timeout) => return fail(&mut guard, format!("{method}: no answer within {:.1} s (the child was killed and will be restarted)", self.timeout.as_secs_f64())),
-            Err(RecvTimeoutError::Disconnected) => return fail(&mut guard, format!("{method}: the child process exited before answering (it will be restarted)")),
+            Err(RecvTimeoutError::Timeout) => return fail(guard, format!("{method}: no answer within {:.1} s (the child was killed and will be restarted)", timeout.as_secs_f64())),
+            Err(RecvTimeoutError::Disconnected) => return fail(guard, format!("{method}: the child process exited before answering (it will be restarted)")),
         };
         let reply: Value = match serde_json::from_str(&line) {
             Ok(v) => v,
-            Err(e) => return fail(&mut guard, format!("{method}: malformed JSON from the child ({e}): {}", line.chars().take(200).collect::<String>())),
+            Err(e) => return fail(guard, format!("{method}: malformed JSON from the child ({e}): {}", line.chars().take(200).collect::<String>())),
         };
         if reply["id"] != json!(id) {
-            return fail(&mut guard, format!("{method}: reply with id {} to request {id}", reply["id"]));
+            return fail(guard, format!("{method}: reply with id {} to request {id}", reply["id"]));
         }
         if let Some(err) = reply.get("error") {
             if err["code"] == json!(-32601) {
@@ -116,9 +201,8 @@ impl ProcessSubmission {
 
 impl Drop for ProcessSubmission {
     fn drop(&mut self) {
-        if let Some(mut r) = self.running.lock().unwrap_or_else(|p| p.into_inner()).take() {
-            let _ = r.child.kill();
-            let _ = r.child.wait();
+        if let Some(r) = self.running.lock().unwrap_or_else(|p| p.into_inner()).take() {
+            r.terminate();
         }
         let _ = std::fs::remove_dir_all(&self.workdir);
     }

@@ -329,6 +329,9 @@ fn simulate_own_model<S: Dynamics + ?Sized>(s: &S, r: &Robot, q0: &[f64], dq0: &
 /// Checks `E(t_k) − E(0) = W(t_k) = ∫₀^{t_k} q̇ᵀτ dt` at the even samples (Simpson's rule
 /// on the samples), with the submission's own energies.
 fn energy_balance<S: Dynamics + ?Sized>(s: &S, r: &Robot, q0: &[f64], dq0: &[f64], torque: &dyn Fn(f64) -> Vec<f64>) -> Result<(), TestCaseError> {
+    // Ask for the energy first: a submission without it is told so before a simulation of
+    // 3200 model evaluations (each a round trip in process mode).
+    answer("energy", s.energy(r, q0, dq0))?;
     let motion = simulate_own_model(s, r, q0, dq0, torque)?;
     let mut energies = Vec::with_capacity(motion.len());
     let mut power = Vec::with_capacity(motion.len());

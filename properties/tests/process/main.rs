@@ -1,0 +1,262 @@
+//! The process protocol end to end: the oracle served by `midterm serve` scores 100 %; a
+//! child that crashes, hangs or writes garbage is reported, never fatal.
+
+mod schema;
+
+use properties::contract::{Redundancy, Unavailable};
+use properties::process::client::ProcessSubmission;
+use properties::process::server::respond;
+use properties::process::METHODS;
+use properties::submissions::Oracle;
+use schema::Schema;
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+use std::process::Command;
+use std::time::Duration;
+
+fn midterm() -> &'static str {
+    env!("CARGO_BIN_EXE_midterm")
+}
+
+/// The oracle served by `midterm serve` and graded over the protocol scores 100 %. Every
+/// request the harness sends and every reply the server writes (logged by `tee` around the
+/// server) satisfy `fixtures/protocol.schema.json`, and the run uses every method.
+#[test]
+fn the_oracle_over_the_protocol_scores_100_percent() {
+    let dir = std::env::temp_dir().join(format!("midterm-protocol-log-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (requests, replies) = (dir.join("requests.jsonl"), dir.join("replies.jsonl"));
+    let cmd = format!("tee '{}' | '{}' serve | tee '{}'", requests.display(), midterm(), replies.display());
+    let out = Command::new(midterm()).args(["grade", "--cmd", &cmd]).env("MIDTERM_CASE_SCALE", "0.1").output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("score 72.0 / 72.0 (100 %)"), "{text}");
+
+    let schema = Schema::load();
+    let mut per_method: BTreeMap<String, usize> = BTreeMap::new();
+    let mut methods_by_id: BTreeMap<(usize, u64), String> = BTreeMap::new();
+    // Each restart of the child starts ids at 1 again: number the sessions.
+    let mut session = 0;
+    for line in std::fs::read_to_string(&requests).unwrap().lines() {
+        let request: Value = serde_json::from_str(line).unwrap();
+        let method = request["method"].as_str().unwrap().to_string();
+        let id = request["id"].as_u64().unwrap();
+        session += usize::from(id == 1);
+        let seen = per_method.entry(method.clone()).or_default();
+        *seen += 1;
+        // The energy checks send ~10⁴ requests of a few methods: validate a sample of each.
+        if *seen <= 40 {
+            let errors = schema.errors("request", &request);
+            assert!(errors.is_empty(), "the harness sent a request outside the schema: {errors:?}\n{line}");
+            methods_by_id.insert((session, id), method);
+        }
+    }
+    let used: Vec<&str> = per_method.keys().map(String::as_str).collect();
+    let mut all = METHODS.to_vec();
+    all.sort();
+    assert_eq!(used, all, "a full grading run uses every method of the protocol");
+    let mut session = 0;
+    for line in std::fs::read_to_string(&replies).unwrap().lines() {
+        let reply: Value = serde_json::from_str(line).unwrap();
+        let id = reply["id"].as_u64().unwrap();
+        session += usize::from(id == 1);
+        let Some(method) = methods_by_id.get(&(session, id)) else { continue };
+        let mut errors = schema.errors("response", &reply);
+        errors.extend(schema.errors(&format!("{method}.result"), &reply["result"]));
+        assert!(errors.is_empty(), "the oracle's reply to {method} is outside the schema: {errors:?}\n{line}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_garbage_or_crashing_child_fails_its_checks_and_the_report_is_written() {
+    for cmd in ["echo 'this is not json'; sleep 5", "exit 3"] {
+        let dir = std::env::temp_dir().join(format!("midterm-process-{}-{}", std::process::id(), cmd.len()));
+        let results = dir.join("results.json");
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = Command::new(midterm())
+            .args(["grade", "--cmd", cmd, "--timeout", "2", "--budget", "5", "--results", results.to_str().unwrap()])
+            .env("MIDTERM_CASE_SCALE", "0.1")
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "the harness itself must not fail: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(text.contains("score 0.0 / 72.0"), "{cmd}: {text}");
+        assert!(text.contains("malformed JSON") || text.contains("exited"), "{cmd}: the report says why: {text}");
+        let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
+        assert_eq!(json["score"], 0.0);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+#[test]
+fn a_hanging_child_times_out_and_is_restarted() {
+    let child = ProcessSubmission::new("sleep 30", Duration::from_millis(300)).unwrap();
+    let j = faer::mat![[1.0, 0.0], [0.0, 1.0]];
+    let start = std::time::Instant::now();
+    match child.pseudoinverse(j.as_ref()) {
+        Err(Unavailable::Failed(why)) => assert!(why.contains("no answer within"), "{why}"),
+        other => panic!("expected a timeout, got {other:?}"),
+    }
+    assert!(start.elapsed() < Duration::from_secs(5));
+    // The next call starts a fresh child (which hangs again): still a value, not a crash.
+    assert!(matches!(child.pseudoinverse(j.as_ref()), Err(Unavailable::Failed(_))));
+}
+
+#[test]
+fn an_unknown_method_is_not_implemented() {
+    let reply = properties::process::server::respond(&properties::submissions::Oracle, r#"{"jsonrpc":"2.0","id":7,"method":"ex9.nothing","params":{}}"#);
+    assert_eq!(reply["error"]["code"], -32601);
+    assert_eq!(reply["id"], 7);
+    let bad = properties::process::server::respond(&properties::submissions::Oracle, r#"{"jsonrpc":"2.0","id":8,"method":"redundancy.pseudoinverse","params":{"j":"nope"}}"#);
+    assert_eq!(bad["error"]["code"], -32602);
+}
+
+/// The README's worked exchanges, in order: `(request, reply)` from its `→` / `←` lines.
+fn readme_exchanges() -> Vec<(Value, Value)> {
+    let readme = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md")).unwrap();
+    let (mut requests, mut replies) = (Vec::new(), Vec::new());
+    for line in readme.lines() {
+        if let Some(r) = line.strip_prefix("→ ") {
+            requests.push(serde_json::from_str::<Value>(r).unwrap_or_else(|e| panic!("README request is not JSON ({e}): {r}")));
+        } else if let Some(r) = line.strip_prefix("← ") {
+            replies.push(serde_json::from_str::<Value>(r).unwrap_or_else(|e| panic!("README reply is not JSON ({e}): {r}")));
+        }
+    }
+    assert_eq!(requests.len(), replies.len(), "every README request has its reply");
+    requests.into_iter().zip(replies).collect()
+}
+
+/// Equal JSON values, numbers to `1e-12` relative (the README's digits are the oracle's
+/// shortest round-trip representation, so they match exactly unless the oracle changes).
+fn assert_json_close(got: &Value, expected: &Value, at: &str) {
+    match (got, expected) {
+        (Value::Number(a), Value::Number(b)) => {
+            let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+            assert!((a - b).abs() <= 1e-12 * b.abs().max(1e-3), "{at}: {a} but the README says {b}");
+        }
+        (Value::Array(a), Value::Array(b)) => {
+            assert_eq!(a.len(), b.len(), "{at}: length");
+            a.iter().zip(b).enumerate().for_each(|(i, (a, b))| assert_json_close(a, b, &format!("{at}[{i}]")));
+        }
+        (Value::Object(a), Value::Object(b)) => {
+            assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "{at}: members");
+            a.iter().for_each(|(k, x)| assert_json_close(x, &b[k], &format!("{at}.{k}")));
+        }
+        _ => assert_eq!(got, expected, "{at}"),
+    }
+}
+
+/// The README shows one worked exchange per method, in the order of [`METHODS`], plus an
+/// unknown method; each reply is the oracle's (replayed through `respond`), and both
+/// sides satisfy the schema.
+#[test]
+fn the_readme_has_one_worked_exchange_per_method_and_they_are_the_oracles() {
+    let schema = Schema::load();
+    let mut shown = Vec::new();
+    for (request, reply) in readme_exchanges() {
+        let method = request["method"].as_str().unwrap().to_string();
+        let got = respond(&Oracle, &request.to_string());
+        assert_json_close(&got, &reply, &method);
+        assert!(schema.errors("response", &reply).is_empty(), "{method}: {:?}", schema.errors("response", &reply));
+        if METHODS.contains(&method.as_str()) {
+            let errors = schema.errors("request", &request);
+            assert!(errors.is_empty(), "README request for {method} is outside the schema: {errors:?}");
+            if reply.get("result").is_some() {
+                let errors = schema.errors(&format!("{method}.result"), &reply["result"]);
+                assert!(errors.is_empty(), "README reply for {method} is outside the schema: {errors:?}");
+            }
+            shown.push(method);
+        } else {
+            assert_eq!(reply["error"]["code"], -32601, "an unknown method is shown as not implemented");
+            assert!(!schema.errors("request", &request).is_empty(), "the schema rejects an unknown method");
+        }
+    }
+    assert_eq!(shown, METHODS, "one worked exchange per method, in order");
+}
+
+/// The schema lists exactly the methods the server dispatches, each with its `params` and
+/// `result`; the server knows every one (missing params are −32602, not −32601).
+#[test]
+fn the_schema_describes_exactly_the_servers_methods() {
+    let schema = Schema::load();
+    let listed: Vec<&str> = schema.def("request")["properties"]["method"]["enum"].as_array().unwrap().iter().map(|m| m.as_str().unwrap()).collect();
+    assert_eq!(listed, METHODS);
+    for m in METHODS {
+        schema.def(&format!("{m}.params"));
+        schema.def(&format!("{m}.result"));
+        let reply = respond(&Oracle, &json!({"jsonrpc": "2.0", "id": 1, "method": m, "params": {}}).to_string());
+        assert_eq!(reply["error"]["code"], -32602, "{m}: the server knows the method: {reply}");
+    }
+    for name in schema.defs().keys() {
+        if let Some(m) = name.strip_suffix(".params").or_else(|| name.strip_suffix(".result")) {
+            assert!(METHODS.contains(&m), "the schema describes {m}, which the server does not have");
+        }
+    }
+}
+
+/// The schema (through the test validator) can fail: wrong shapes, missing or extra
+/// members, wrong types and malformed replies are rejected, with the path.
+#[test]
+fn the_schema_rejects_malformed_requests_and_replies() {
+    let schema = Schema::load();
+    let (request, _) = readme_exchanges().into_iter().find(|(r, _)| r["method"] == "dynamics.inverse_dynamics").unwrap();
+    assert!(schema.errors("request", &request).is_empty());
+    let mutate = |f: &dyn Fn(&mut Value)| {
+        let mut r = request.clone();
+        f(&mut r);
+        schema.errors("request", &r)
+    };
+    let cases: Vec<(&str, Vec<String>)> = vec![
+        ("wrench of 5 numbers", mutate(&|r| r["params"]["wrench"] = json!([0, 1, 0, 0, 0]))),
+        ("missing dq", mutate(&|r| drop(r["params"].as_object_mut().unwrap().remove("dq")))),
+        ("extra member", mutate(&|r| r["params"]["extra"] = json!(1))),
+        ("gravity as a string", mutate(&|r| r["params"]["gravity"] = json!("yes"))),
+        ("a link with an unknown joint", mutate(&|r| r["params"]["robot"]["links"][0]["type"] = json!("S"))),
+        ("a 2×3 inertia", mutate(&|r| r["params"]["robot"]["links"][1]["inertia"] = json!([[1, 0, 0], [0, 1, 0]]))),
+        ("jsonrpc 1.0", mutate(&|r| r["jsonrpc"] = json!("1.0"))),
+        ("params of another method", mutate(&|r| r["method"] = json!("redundancy.pseudoinverse"))),
+    ];
+    for (what, errors) in cases {
+        assert!(!errors.is_empty(), "the schema accepts a request with {what}");
+    }
+    let errors = mutate(&|r| r["params"]["wrench"] = json!([0, 1, 0, 0, 0]));
+    assert!(errors.iter().any(|e| e.contains("wrench")), "the error names the member: {errors:?}");
+    for bad in [json!({"jsonrpc": "2.0", "id": 1}), json!({"jsonrpc": "2.0", "id": 1, "result": [1], "error": {"code": 1, "message": "x"}}), json!({"jsonrpc": "2.0", "id": 1, "error": {"code": "x"}})] {
+        assert!(!schema.errors("response", &bad).is_empty(), "accepted the reply {bad}");
+    }
+    assert!(!schema.errors("dynamics.energy.result", &json!({"kinetic": 1.0})).is_empty());
+    assert!(!schema.errors("redundancy.end_effector_position.result", &json!([1.0, null, 0.0])).is_empty(), "a non-finite number (null) is rejected");
+}
+
+/// What a failing child writes to stderr reaches the failure message (and so the report).
+#[test]
+fn a_failing_childs_stderr_reaches_the_report() {
+    let child = ProcessSubmission::new("read request; echo 'Traceback: ZeroDivisionError in pinv' >&2; exit 1", Duration::from_secs(5)).unwrap();
+    let j = faer::mat![[1.0, 0.0], [0.0, 1.0]];
+    match child.pseudoinverse(j.as_ref()) {
+        Err(Unavailable::Failed(why)) => {
+            assert!(why.contains("exited before answering"), "{why}");
+            assert!(why.contains("ZeroDivisionError in pinv"), "the stderr is attached: {why}");
+        }
+        other => panic!("expected a failure, got {other:?}"),
+    }
+}
+
+/// Killing a hung child kills what it started too (its process group): no orphan is left.
+#[test]
+fn a_hung_childs_own_children_are_killed_too() {
+    let marker = format!("{}.{}", 400 + std::process::id() % 97, std::process::id() % 1000);
+    let child = ProcessSubmission::new(&format!("sleep {marker} & sleep {marker}"), Duration::from_millis(300)).unwrap();
+    let j = faer::mat![[1.0]];
+    assert!(matches!(child.pseudoinverse(j.as_ref()), Err(Unavailable::Failed(_))));
+    drop(child);
+    std::thread::sleep(Duration::from_millis(200));
+    let alive: Vec<String> = std::fs::read_dir("/proc")
+        .unwrap()
+        .filter_map(|e| std::fs::read(e.ok()?.path().join("cmdline")).ok())
+        .map(|c| String::from_utf8_lossy(&c).replace('\0', " "))
+        .filter(|c| c.contains(&format!("sleep {marker}")))
+        .collect();
+    assert!(alive.is_empty(), "left running: {alive:?}");
+}
