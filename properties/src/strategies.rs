@@ -72,6 +72,37 @@ pub fn configuration(chain: &Chain) -> impl Strategy<Value = Vec<f64>> + Clone {
         .collect::<Vec<_>>()
 }
 
+/// Joint values for up to `max` joints, one of each kind per joint (a revolute angle in
+/// whole degrees, a prismatic displacement in [−0.5, 0.5] m), drawn independently of the
+/// chain: [`configuration_of`] picks the ones a chain uses.
+///
+/// Drawing them with `prop_flat_map(|chain| configuration(&chain))` instead makes
+/// shrinking regenerate the inner values at every step of the outer one: a failing Task
+/// Priority case then took ~46 000 shrink iterations (3 s in process, over a minute in
+/// process mode) to reach a 3-joint input. With independent components each one shrinks by
+/// bisection, in a few hundred iterations.
+pub fn joint_values(max: usize) -> impl Strategy<Value = Vec<(f64, f64)>> + Clone {
+    prop::collection::vec((degrees(-180..=180), scaled(-5..=5, 0.1)), max)
+}
+
+/// The configuration of `chain` from [`joint_values`] (at least `chain.dof()` of them).
+pub fn configuration_of(chain: &Chain, values: &[(f64, f64)]) -> Vec<f64> {
+    chain
+        .links()
+        .iter()
+        .zip(values)
+        .map(|(l, &(angle, displacement))| match l.joint {
+            Joint::Revolute => angle,
+            Joint::Prismatic => displacement,
+        })
+        .collect()
+}
+
+/// The first `n` entries of `v`.
+fn truncated(v: &Col<f64>, n: usize) -> Col<f64> {
+    Col::from_fn(n, |i| v[i])
+}
+
 /// A chain at a configuration, with its positional task (planar: `x, y`; spatial: `x, y, z`).
 #[derive(Clone, Debug)]
 pub struct Arm {
@@ -104,8 +135,8 @@ pub fn condition_number(j: &Mat<f64>) -> f64 {
 pub fn redundant_arm() -> impl Strategy<Value = Arm> {
     let planar = planar_chain(3..=6).prop_map(|c| (c, 2));
     let spatial = spatial_chain(4..=7).prop_map(|c| (c, 3));
-    prop_oneof![planar, spatial]
-        .prop_flat_map(|(chain, task_rows)| configuration(&chain).prop_map(move |q| Arm { chain: chain.clone(), q, task_rows }))
+    (prop_oneof![planar, spatial], joint_values(7))
+        .prop_map(|((chain, task_rows), values)| Arm { q: configuration_of(&chain, &values), chain, task_rows })
         .prop_filter("task Jacobian with κ ≤ KAPPA_MAX", |arm| condition_number(&arm.task_jacobian()) <= KAPPA_MAX)
 }
 
@@ -125,9 +156,9 @@ pub struct PgCase {
 }
 
 pub fn pg_case() -> impl Strategy<Value = PgCase> {
-    redundant_arm().prop_flat_map(|arm| {
+    (redundant_arm(), vector(3), scaled(1..=20, 0.1), vector(7)).prop_map(|(arm, v, alpha, grad)| {
         let (m, n) = (arm.task_rows, arm.chain.dof());
-        (vector(m), scaled(1..=20, 0.1), vector(n)).prop_map(move |(v, alpha, grad)| PgCase { j: arm.task_jacobian(), arm: arm.clone(), v, alpha, grad })
+        PgCase { j: arm.task_jacobian(), v: truncated(&v, m), alpha, grad: truncated(&grad, n), arm }
     })
 }
 
@@ -163,16 +194,15 @@ fn unambiguous_rank(j2: &Mat<f64>, j1: &Mat<f64>) -> bool {
 }
 
 pub fn tp_case() -> impl Strategy<Value = TpCase> {
-    redundant_arm()
-        .prop_flat_map(|arm| {
+    let local = (scaled(-10..=0, 0.1), scaled(-3..=3, 0.1), scaled(-3..=3, 0.1));
+    (redundant_arm(), 1..=6usize, local, (vector(3), vector(3), vector(3), vector(3)), vector(7), scaled(1..=20, 0.1))
+        .prop_map(|(arm, link, (x, y, z), (v1, v2, u, s), w, alpha)| {
             let (m, n) = (arm.task_rows, arm.chain.dof());
-            let link = 1..n; // a point on links 1..n−1
-            let local = (scaled(-10..=0, 0.1), scaled(-3..=3, 0.1), scaled(-3..=3, 0.1));
-            (Just(arm), link, local, vector(m), vector(m), vector(m), vector(m), vector(n), scaled(1..=20, 0.1))
-        })
-        .prop_map(|(arm, link, (x, y, z), v1, v2, u, s, w, alpha)| {
-            let local = if arm.task_rows == 2 { Vec3([x, 0.0, 0.0]) } else { Vec3([x, y, z]) };
+            // A point on links 1..n−1 (the draw shrinks towards link 1).
+            let link = link.min(n - 1);
+            let local = if m == 2 { Vec3([x, 0.0, 0.0]) } else { Vec3([x, y, z]) };
             let point = LinkPoint { link, local };
+            let (v1, v2, u, s, w) = (truncated(&v1, m), truncated(&v2, m), truncated(&u, m), truncated(&s, m), truncated(&w, n));
             TpCase { j1: arm.task_jacobian(), j2: arm.point_jacobian(point), arm, point, v1, v2, u, s, w, alpha }
         })
         .prop_filter("J₂ P₁ of unambiguous numerical rank", |c| unambiguous_rank(&c.j2, &c.j1))
@@ -198,13 +228,9 @@ fn tie_gap(case: &ClearanceCase) -> f64 {
 }
 
 pub fn clearance_case() -> impl Strategy<Value = ClearanceCase> {
-    planar_chain(2..=6)
-        .prop_flat_map(|chain| {
-            let q = configuration(&chain);
-            let center = (scaled(-30..=30, 0.1), scaled(-30..=30, 0.1));
-            (Just(chain), q, center, scaled(1..=10, 0.1))
-        })
-        .prop_map(|(chain, q, (x, y), r)| ClearanceCase { chain, q, obstacle: Obstacle::new(Vec3([x, y, 0.0]), r).expect("valid obstacle") })
+    let center = (scaled(-30..=30, 0.1), scaled(-30..=30, 0.1));
+    (planar_chain(2..=6), joint_values(6), center, scaled(1..=10, 0.1))
+        .prop_map(|(chain, values, (x, y), r)| ClearanceCase { q: configuration_of(&chain, &values), chain, obstacle: Obstacle::new(Vec3([x, y, 0.0]), r).expect("valid obstacle") })
         .prop_filter("unique closest point with a margin, away from the centre", |c| {
             let clr = clearance(&c.chain, &c.q, &c.obstacle).expect("valid case");
             clr.closest.distance >= 0.05 && tie_gap(c) >= TIE_MARGIN

@@ -260,3 +260,64 @@ fn a_hung_childs_own_children_are_killed_too() {
         .collect();
     assert!(alive.is_empty(), "left running: {alive:?}");
 }
+
+/// The Python example (`example-submission/python/student.py`, standard library only)
+/// graded over the protocol gets its expected partial score, and each of its four
+/// deliberate mistakes fails exactly the checks that should catch it.
+#[test]
+fn the_python_example_gets_its_expected_partial_score() {
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../example-submission/python/student.py").canonicalize().unwrap();
+    let dir = std::env::temp_dir().join(format!("midterm-python-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let results = dir.join("results.json");
+    let out = Command::new(midterm())
+        .args(["grade", "--cmd", &format!("python3 '{}'", script.display()), "--results", results.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("score 18.0 / 72.0 (25 %): 13 passed, 13 failed, 18 not implemented, 0 errored"), "{text}");
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
+    assert_eq!(json["score"], 18.0);
+    // The report's table: `name  status  points  time`.
+    let with_status = |status: &str| -> Vec<String> {
+        properties::grade::registry()
+            .iter()
+            .filter(|c| text.lines().any(|l| l.starts_with(&format!("{} ", c.name)) && l[c.name.len()..].trim_start().starts_with(&format!("{status} "))))
+            .map(|c| c.name.to_string())
+            .collect()
+    };
+    let failed = [
+        // 1. J# = Jᵀ(JJᵀ)⁻¹: singular for the rank-deficient J₂P₁.
+        "pseudoinverse_of_rank_deficient_product",
+        // 2. TP with P₁J₂# instead of (J₂P₁)# (and 1. again, through J₂#: the shrunk
+        // inputs put the second task point on link 1, where J₂ has rank 1).
+        "tp_equals_pg_when_realisable",
+        "tp_realises_both_tasks_and_is_shorter",
+        "tp_second_task_least_squares",
+        "tp_bounded_for_rank_deficient_second_task",
+        "tp_matches_oracle",
+        // 3. The wrench applied to the robot instead of by it.
+        "dynamics_static_wrench",
+        "dynamics_wrench_in_motion",
+        "dynamics_ne_matches_oracle",
+        // 4. τ = g at rest instead of g/2.
+        "ex4_half_gravity",
+        "ex4_energy_decreases_from_rest",
+        // 3. and 4. on the exam's own data.
+        "ex3_exam_answers",
+        "ex4_exam_answers",
+    ];
+    assert_eq!(with_status("failed"), failed);
+    let skipped = with_status("not implemented");
+    assert_eq!(skipped.len(), 18, "{skipped:?}");
+    for name in &skipped {
+        assert!(
+            name.starts_with("clearance_") || name.starts_with("ex2_") || name == "ex1_exam_answers" || name.starts_with("dynamics_s_") || name.contains("energy") || name.contains("kinetic") || name.contains("mdot") || name.contains("potential"),
+            "{name} should not be 'not implemented'"
+        );
+    }
+    // A Python exception's traceback (on the child's stderr) reaches the report.
+    assert!(text.contains("ValueError: singular matrix") && text.contains("the child's stderr meanwhile"), "{text}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
