@@ -321,3 +321,31 @@ fn the_python_example_gets_its_expected_partial_score() {
     assert!(text.contains("ValueError: singular matrix") && text.contains("the child's stderr meanwhile"), "{text}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A child that answers with the wrong shape or a non-finite number (JSON `null`) fails
+/// the affected checks with a message naming the problem; the harness goes on.
+#[test]
+fn wrong_shapes_and_non_finite_numbers_are_reported() {
+    let reply_with = |result: &str| {
+        format!(r#"python3 -c 'import sys, json
+for line in sys.stdin:
+    r = json.loads(line)
+    print(json.dumps({{"jsonrpc": "2.0", "id": r["id"], "result": {result}}}), flush=True)'"#)
+    };
+    let j = faer::mat![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+    for (result, expected) in [("[[1, 2], [3]]", "rows of different lengths"), ("[[1, None]]", "expected a number, got null"), ("{\"x\": 1}", "expected a matrix")] {
+        let child = ProcessSubmission::new(&reply_with(result), Duration::from_secs(5)).unwrap();
+        match child.pseudoinverse(j.as_ref()) {
+            Err(Unavailable::Failed(why)) => assert!(why.contains("unusable result") && why.contains(expected), "{result}: {why}"),
+            other => panic!("{result}: expected a failure, got {other:?}"),
+        }
+    }
+    // A well-formed matrix of the wrong size fails the check that uses it, with the shape.
+    let child: properties::grade::Shared = std::sync::Arc::new(ProcessSubmission::new(&reply_with("[[1, 0], [0, 1]]"), Duration::from_secs(5)).unwrap());
+    let check = properties::grade::registry().into_iter().find(|c| c.name == "pseudoinverse_penrose").unwrap();
+    let (verdict, _) = properties::grade::run_check(&check, &child, &properties::grade::Settings::default());
+    match verdict {
+        properties::grade::Verdict::Failed { message, .. } => assert!(message.contains('×') || message.contains("shape"), "{message}"),
+        other => panic!("expected a failure, got {other:?}"),
+    }
+}
