@@ -243,3 +243,23 @@ fn dynamics_mdot_minus_2s_skew() {
 fn dynamics_s_is_christoffel() {
     assert_not_implemented("dynamics_s_is_christoffel");
 }
+
+/// The passing verdicts are not vacuous: the same checks, run on the adapter with its
+/// wrench sign flipped (`τ = rnea − JᵀF_e`, the load applied *to* the robot), fail.
+#[test]
+fn the_differential_checks_can_fail_on_this_adapter() {
+    struct FlippedWrench;
+    impl Dynamics for FlippedWrench {
+        fn inverse_dynamics(&self, r: &Robot, q: &[f64], dq: &[f64], ddq: &[f64], gravity: bool, wrench: Option<[f64; 6]>) -> properties::contract::Answer<Vec<f64>> {
+            PhyzRigid.inverse_dynamics(r, q, dq, ddq, gravity, wrench.map(|w| w.map(|x| -x)))
+        }
+    }
+    impl properties::contract::Redundancy for FlippedWrench {}
+    impl properties::contract::Ex2Model for FlippedWrench {}
+    impl properties::contract::EnergyDecrease for FlippedWrench {}
+    let checks = registry();
+    let check = checks.iter().find(|c| c.name == "dynamics_ne_matches_oracle").unwrap();
+    let submission: Shared = Arc::new(FlippedWrench);
+    let (verdict, _) = run_check(check, &submission, &Settings::default());
+    assert!(matches!(&verdict, Verdict::Failed { message, .. } if message.contains("must equal the oracle's")), "{verdict:#?}");
+}
