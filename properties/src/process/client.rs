@@ -182,9 +182,15 @@ impl ProcessSubmission {
             Err(RecvTimeoutError::Timeout) => return fail(guard, format!("{method}: no answer within {:.1} s (the child was killed and will be restarted)", timeout.as_secs_f64())),
             Err(RecvTimeoutError::Disconnected) => return fail(guard, format!("{method}: the child process exited before answering (it will be restarted)")),
         };
+        let excerpt = || line.chars().take(200).collect::<String>();
         let reply: Value = match serde_json::from_str(&line) {
             Ok(v) => v,
-            Err(e) => return fail(guard, format!("{method}: malformed JSON from the child ({e}): {}", line.chars().take(200).collect::<String>())),
+            // Python's json.dumps writes NaN and Infinity, which JSON does not have: say so,
+            // and keep the child (the reply is still one line, in step with the request).
+            Err(_) if non_finite_as_null(&line).and_then(|l| serde_json::from_str::<Value>(&l).ok()).is_some_and(|r| r["id"] == json!(id)) => {
+                return Err(Unavailable::Failed(format!("{method}: the reply contains NaN or Infinity (a non-finite result; JSON has no such numbers): {}", excerpt())));
+            }
+            Err(e) => return fail(guard, format!("{method}: malformed JSON from the child ({e}): {}", excerpt())),
         };
         if reply["id"] != json!(id) {
             return fail(guard, format!("{method}: reply with id {} to request {id}", reply["id"]));
@@ -206,6 +212,29 @@ impl Drop for ProcessSubmission {
         }
         let _ = std::fs::remove_dir_all(&self.workdir);
     }
+}
+
+/// `line` with the bare tokens `NaN`, `Infinity` and `-Infinity` (outside strings)
+/// replaced by `null`, or `None` if it has none.
+fn non_finite_as_null(line: &str) -> Option<String> {
+    let (mut out, mut in_string, mut escaped, mut found) = (String::with_capacity(line.len()), false, false, false);
+    let mut rest = line;
+    while let Some(c) = rest.chars().next() {
+        if in_string {
+            in_string = escaped || c != '"';
+            escaped = !escaped && c == '\\';
+        } else if c == '"' {
+            in_string = true;
+        } else if let Some(token) = ["-Infinity", "Infinity", "NaN"].into_iter().find(|t| rest.starts_with(t)) {
+            out.push_str("null");
+            rest = &rest[token.len()..];
+            found = true;
+            continue;
+        }
+        out.push(c);
+        rest = &rest[c.len_utf8()..];
+    }
+    found.then_some(out)
 }
 
 fn bad(method: &str, why: String) -> Unavailable {

@@ -333,10 +333,16 @@ for line in sys.stdin:
     print(json.dumps({{"jsonrpc": "2.0", "id": r["id"], "result": {result}}}), flush=True)'"#)
     };
     let j = faer::mat![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
-    for (result, expected) in [("[[1, 2], [3]]", "rows of different lengths"), ("[[1, None]]", "expected a number, got null"), ("{\"x\": 1}", "expected a matrix")] {
+    for (result, expected) in [
+        ("[[1, 2], [3]]", "rows of different lengths"),
+        ("[[1, None]]", "expected a number, got null"),
+        ("{\"x\": 1}", "expected a matrix"),
+        // json.dumps writes NaN and Infinity (not JSON): named as such.
+        ("[[float(\"nan\"), float(\"-inf\")]]", "contains NaN or Infinity"),
+    ] {
         let child = ProcessSubmission::new(&reply_with(result), Duration::from_secs(5)).unwrap();
         match child.pseudoinverse(j.as_ref()) {
-            Err(Unavailable::Failed(why)) => assert!(why.contains("unusable result") && why.contains(expected), "{result}: {why}"),
+            Err(Unavailable::Failed(why)) => assert!(why.contains(expected) && !why.contains("malformed"), "{result}: {why}"),
             other => panic!("{result}: expected a failure, got {other:?}"),
         }
     }
