@@ -108,6 +108,7 @@ fn grade(target: Target, results: Option<PathBuf>, seed: Option<u64>, points: Op
         return Err(format!("--budget must be a positive number of seconds, got {budget}"));
     }
     settings.time_budget = std::time::Duration::from_secs_f64(budget);
+    let mut process = None;
     let (name, sub): (String, Shared) = match target {
         Target::Bundled(Bundled::Student) => ("typical student".into(), std::sync::Arc::new(properties::submissions::student::TypicalStudent)),
         Target::Bundled(Bundled::Oracle) => ("oracle".into(), std::sync::Arc::new(properties::submissions::Oracle)),
@@ -116,8 +117,9 @@ fn grade(target: Target, results: Option<PathBuf>, seed: Option<u64>, points: Op
             if !(timeout > 0.0 && timeout.is_finite()) {
                 return Err(format!("--timeout must be a positive number of seconds, got {timeout}"));
             }
-            let child = properties::process::client::ProcessSubmission::new(&cmd, std::time::Duration::from_secs_f64(timeout))?;
-            (format!("process `{cmd}`"), std::sync::Arc::new(child))
+            let child = std::sync::Arc::new(properties::process::client::ProcessSubmission::new(&cmd, std::time::Duration::from_secs_f64(timeout))?);
+            process = Some(child.clone());
+            (format!("process `{cmd}`"), child)
         }
     };
     // The submission's panics are reported as results; keep their noise off the terminal.
@@ -132,6 +134,10 @@ fn grade(target: Target, results: Option<PathBuf>, seed: Option<u64>, points: Op
         }
     });
     let _ = std::panic::take_hook();
+    // A check abandoned past its budget may still hold the child: stop it now.
+    if let Some(child) = process {
+        child.shutdown();
+    }
     if let Some(dir) = figures {
         std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         for r in report.results.iter() {

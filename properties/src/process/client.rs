@@ -83,6 +83,10 @@ pub struct ProcessSubmission {
     timeout: Duration,
     workdir: std::path::PathBuf,
     running: Mutex<Option<Running>>,
+    /// Set by [`ProcessSubmission::shutdown`]: no child is started any more.
+    closed: std::sync::atomic::AtomicBool,
+    /// The process group of the running child (0 if none), readable without the lock.
+    group: std::sync::atomic::AtomicU32,
 }
 
 impl ProcessSubmission {
@@ -90,7 +94,7 @@ impl ProcessSubmission {
     pub fn new(command: &str, timeout: Duration) -> Result<Self, String> {
         let workdir = std::env::temp_dir().join(format!("midterm-child-{}-{}", std::process::id(), command.len()));
         std::fs::create_dir_all(&workdir).map_err(|e| format!("cannot create the child's folder {}: {e}", workdir.display()))?;
-        Ok(ProcessSubmission { command: command.to_string(), timeout, workdir, running: Mutex::new(None) })
+        Ok(ProcessSubmission { command: command.to_string(), timeout, workdir, running: Mutex::new(None), closed: Default::default(), group: Default::default() })
     }
 
     fn start(&self) -> Result<Running, String> {
@@ -108,6 +112,7 @@ impl ProcessSubmission {
             .stderr(Stdio::piped())
             .spawn()
             .map_err(|e| format!("cannot start `{}`: {e}", self.command))?;
+        self.group.store(child.id(), std::sync::atomic::Ordering::SeqCst);
         let stdin = child.stdin.take().ok_or("no stdin")?;
         let stdout = child.stdout.take().ok_or("no stdout")?;
         let child_stderr = child.stderr.take().ok_or("no stderr")?;
@@ -139,6 +144,9 @@ impl ProcessSubmission {
     /// stderr meanwhile).
     pub fn call(&self, method: &str, params: Value) -> Answer<Value> {
         let mut guard = self.running.lock().unwrap_or_else(|p| p.into_inner());
+        if self.closed.load(std::sync::atomic::Ordering::SeqCst) {
+            return Err(Unavailable::Failed(format!("{method}: the grading is over (the child was stopped)")));
+        }
         if guard.is_none() {
             *guard = Some(self.start().map_err(Unavailable::Failed)?);
         }
@@ -202,6 +210,34 @@ impl ProcessSubmission {
             return Err(Unavailable::Failed(format!("{method}: {}", err["message"].as_str().unwrap_or("error without message"))));
         }
         reply.get("result").cloned().ok_or_else(|| Unavailable::Failed(format!("{method}: reply without result")))
+    }
+}
+
+impl ProcessSubmission {
+    /// Kills the child (and its process group) now and refuses to start another, even if
+    /// a check abandoned past its time budget still holds this submission.
+    pub fn shutdown(&self) {
+        self.closed.store(true, std::sync::atomic::Ordering::SeqCst);
+        match self.running.try_lock() {
+            Ok(mut guard) => {
+                if let Some(r) = guard.take() {
+                    r.terminate();
+                }
+            }
+            // An abandoned check is waiting for the child's reply: kill the group without
+            // the lock; that check then sees the child exit and reaps it.
+            Err(_) => {
+                #[cfg(unix)]
+                if let Ok(pid) = i32::try_from(self.group.load(std::sync::atomic::Ordering::SeqCst)) {
+                    if pid > 0 {
+                        // SAFETY: as in `Running::terminate`.
+                        unsafe {
+                            libc::kill(-pid, libc::SIGKILL);
+                        }
+                    }
+                }
+            }
+        }
     }
 }
 

@@ -355,3 +355,25 @@ for line in sys.stdin:
         other => panic!("expected a failure, got {other:?}"),
     }
 }
+
+/// A child still busy with an abandoned check (time budget shorter than the request
+/// timeout) is killed when grading ends, with what it started: nothing is left running.
+#[test]
+fn grading_ends_with_no_child_left_running() {
+    let marker = format!("{}.{}", 500 + std::process::id() % 97, std::process::id() % 1000);
+    let out = Command::new(midterm())
+        .args(["grade", "--cmd", &format!("sleep {marker} & sleep {marker}"), "--timeout", "60", "--budget", "0.1"])
+        .env("MIDTERM_CASE_SCALE", "0.1")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("exceeded the time budget"));
+    std::thread::sleep(Duration::from_millis(300));
+    let alive: Vec<String> = std::fs::read_dir("/proc")
+        .unwrap()
+        .filter_map(|e| std::fs::read(e.ok()?.path().join("cmdline")).ok())
+        .map(|c| String::from_utf8_lossy(&c).replace('\0', " "))
+        .filter(|c| c.contains(&format!("sleep {marker}")))
+        .collect();
+    assert!(alive.is_empty(), "left running: {alive:?}");
+}
