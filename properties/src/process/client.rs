@@ -198,7 +198,7 @@ impl ProcessSubmission {
             Err(_) if non_finite_as_null(&line).and_then(|l| serde_json::from_str::<Value>(&l).ok()).is_some_and(|r| r["id"] == json!(id)) => {
                 return Err(Unavailable::Failed(format!("{method}: the reply contains NaN or Infinity (a non-finite result; JSON has no such numbers): {}", excerpt())));
             }
-            Err(e) => return fail(guard, format!("{method}: malformed JSON from the child ({e}): {}", excerpt())),
+            Err(e) => return fail(guard, format!("{method}: malformed JSON from the child ({e}): {} (stdout carries only the replies: write debugging output to stderr)", excerpt())),
         };
         if reply["id"] != json!(id) {
             return fail(guard, format!("{method}: reply with id {} to request {id}", reply["id"]));
