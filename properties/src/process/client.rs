@@ -15,7 +15,7 @@ use oracle::chain::Chain;
 use oracle::clearance::Obstacle;
 use oracle::dynamics::Robot;
 use serde_json::{json, Value};
-use std::io::{BufRead, BufReader, Write};
+use std::io::{BufRead, BufReader, Read, Write};
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc::{Receiver, RecvTimeoutError};
 use std::sync::Mutex;
@@ -119,21 +119,25 @@ impl ProcessSubmission {
         let stderr = std::sync::Arc::new(Mutex::new(StderrLog::default()));
         let log = stderr.clone();
         std::thread::spawn(move || {
-            for line in BufReader::new(child_stderr).lines().map_while(Result::ok) {
-                log.lock().unwrap_or_else(|p| p.into_inner()).push(line);
+            let mut reader = BufReader::new(child_stderr);
+            // A line longer than the cap arrives in pieces: memory stays bounded.
+            while let Some(line) = capped_line(&mut reader, MAX_STDERR_LINE) {
+                log.lock().unwrap_or_else(|p| p.into_inner()).push(line.unwrap_or_else(|piece| piece));
             }
             log.lock().unwrap_or_else(|p| p.into_inner()).closed = true;
         });
         let (tx, lines) = std::sync::mpsc::channel();
         std::thread::spawn(move || {
-            for line in BufReader::new(stdout).lines() {
-                match line {
-                    Ok(l) => {
-                        if tx.send(l).is_err() {
-                            break;
-                        }
-                    }
-                    Err(_) => break,
+            let mut reader = BufReader::new(stdout);
+            while let Some(line) = capped_line(&mut reader, MAX_REPLY) {
+                // A reply over the cap is not read further: the client sees a non-JSON
+                // line naming the problem, and kills the child.
+                let (line, too_long) = match line {
+                    Ok(l) => (l, false),
+                    Err(_) => (format!("<a reply line longer than {} MiB>", MAX_REPLY >> 20), true),
+                };
+                if tx.send(line).is_err() || too_long {
+                    break;
                 }
             }
         });
@@ -247,6 +251,32 @@ impl Drop for ProcessSubmission {
             r.terminate();
         }
         let _ = std::fs::remove_dir_all(&self.workdir);
+    }
+}
+
+/// The longest reply line read from a child (a 7×7 matrix is about 1 KiB).
+const MAX_REPLY: usize = 16 << 20;
+/// Longer stderr lines are split into pieces of this size.
+const MAX_STDERR_LINE: usize = 64 << 10;
+
+/// The next line of `reader` without its newline: `Ok` if it fits in `cap` bytes, else
+/// `Err` with its first `cap` bytes (the rest is left unread); `None` at end of file or on
+/// a read error. Invalid UTF-8 is replaced, not an error.
+fn capped_line(reader: &mut impl BufRead, cap: usize) -> Option<Result<String, String>> {
+    let mut buf = Vec::new();
+    match reader.take(cap as u64 + 1).read_until(b'\n', &mut buf) {
+        Ok(0) | Err(_) => None,
+        Ok(_) => {
+            let complete = buf.last() == Some(&b'\n');
+            if complete {
+                buf.pop();
+                if buf.last() == Some(&b'\r') {
+                    buf.pop();
+                }
+            }
+            let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+            Some(if complete || buf.len() <= cap { Ok(text(&buf)) } else { Err(text(&buf[..cap])) })
+        }
     }
 }
 

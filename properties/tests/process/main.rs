@@ -377,3 +377,15 @@ fn grading_ends_with_no_child_left_running() {
         .collect();
     assert!(alive.is_empty(), "left running: {alive:?}");
 }
+
+/// A child writing an endless reply line is cut off at the cap (memory stays bounded), the
+/// call fails saying so, and the child is killed.
+#[test]
+fn an_oversized_reply_is_cut_off() {
+    let child = ProcessSubmission::new("read request; yes x | tr -d '\\n'", Duration::from_secs(30)).unwrap();
+    let j = faer::mat![[1.0]];
+    match child.pseudoinverse(j.as_ref()) {
+        Err(Unavailable::Failed(why)) => assert!(why.contains("longer than 16 MiB"), "{why}"),
+        other => panic!("expected a failure, got {other:?}"),
+    }
+}
