@@ -92,7 +92,9 @@ pub struct ProcessSubmission {
 impl ProcessSubmission {
     /// `command` is run by `sh -c`; each request must be answered within `timeout`.
     pub fn new(command: &str, timeout: Duration) -> Result<Self, String> {
-        let workdir = std::env::temp_dir().join(format!("midterm-child-{}-{}", std::process::id(), command.len()));
+        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let serial = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let workdir = std::env::temp_dir().join(format!("midterm-child-{}-{serial}", std::process::id()));
         std::fs::create_dir_all(&workdir).map_err(|e| format!("cannot create the child's folder {}: {e}", workdir.display()))?;
         Ok(ProcessSubmission { command: command.to_string(), timeout, workdir, running: Mutex::new(None), closed: Default::default(), group: Default::default() })
     }
