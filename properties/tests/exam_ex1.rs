@@ -1,5 +1,7 @@
 //! Exercise 1: the oracle's answers from `fixtures/ex1.toml` against the official printed
 //! output, and frozen in `snapshots/ex1.snap`.
+// The official output prints √2, π/2, … to 4 decimals: those literals are the comparison targets.
+#![allow(clippy::approx_constant)]
 
 mod common;
 
