@@ -10,8 +10,9 @@ use serde::{Deserialize, Serialize};
 /// gravity acceleration vector `g` in the base frame (e.g. `[0, 0, −9.81]` m/s²).
 ///
 /// The fields are private so that the cached [`InertialParameters`] stay consistent with
-/// the bodies; build a new robot to change them.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// the bodies; build a new robot to change them. `Debug` shows the defining data only
+/// (chain, bodies, gravity), as in a shrunk counterexample, not the caches.
+#[derive(Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RobotData", into = "RobotData")]
 pub struct Robot {
     chain: Chain,
@@ -19,6 +20,12 @@ pub struct Robot {
     gravity: [f64; 3],
     parameters: Vec<InertialParameters>,
     dh: Vec<DhConstants>,
+}
+
+impl std::fmt::Debug for Robot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Robot").field("chain", &self.chain).field("bodies", &self.bodies).field("gravity", &self.gravity).finish()
+    }
 }
 
 /// The serialised form of a [`Robot`].
