@@ -39,7 +39,9 @@ pub enum Verdict {
     Passed,
     /// The claim is false for the submission: the message, the shrunk input and, for a
     /// planar configuration, an SVG drawing of it.
-    Failed { message: String, counterexample: Option<String>, figure: Option<String> },
+    /// `calls`: for a submission in another process, the requests and replies of the
+    /// failing case, to replay against it (empty in process).
+    Failed { message: String, counterexample: Option<String>, figure: Option<String>, calls: Vec<crate::process::client::Exchange> },
     /// A method the check needs is not implemented.
     NotImplemented { message: String },
     /// The check could not run (panic outside a case, time budget exceeded, …).

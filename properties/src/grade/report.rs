@@ -35,6 +35,8 @@ pub struct CheckResult {
     pub max_points: f64,
     pub message: String,
     pub counterexample: Option<String>,
+    /// For a process submission, the protocol traffic of the failing case.
+    pub calls: Vec<crate::process::client::Exchange>,
     /// SVG drawing of the failing planar configuration.
     pub figure: Option<String>,
     pub duration: Duration,
@@ -44,11 +46,11 @@ pub struct CheckResult {
 impl CheckResult {
     pub fn new(check: &Check, verdict: Verdict, duration: Duration, points: &Points) -> Self {
         let max_points = points.points(check.name, check.default_points);
-        let (status, message, counterexample, figure) = match verdict {
-            Verdict::Passed => (Status::Passed, String::new(), None, None),
-            Verdict::Failed { message, counterexample, figure } => (Status::Failed, message, counterexample, figure),
-            Verdict::NotImplemented { message } => (Status::NotImplemented, message, None, None),
-            Verdict::Errored(message) => (Status::Errored, message, None, None),
+        let (status, message, counterexample, figure, calls) = match verdict {
+            Verdict::Passed => (Status::Passed, String::new(), None, None, Vec::new()),
+            Verdict::Failed { message, counterexample, figure, calls } => (Status::Failed, message, counterexample, figure, calls),
+            Verdict::NotImplemented { message } => (Status::NotImplemented, message, None, None, Vec::new()),
+            Verdict::Errored(message) => (Status::Errored, message, None, None, Vec::new()),
         };
         CheckResult {
             name: check.name,
@@ -60,6 +62,7 @@ impl CheckResult {
             max_points,
             message,
             counterexample,
+            calls,
             figure,
             duration,
             visibility: points.visibility(check.name),
@@ -74,6 +77,13 @@ impl CheckResult {
         }
         if let Some(c) = &self.counterexample {
             s.push_str(&format!("minimal failing input:\n{c}\n"));
+        }
+        if !self.calls.is_empty() {
+            s.push_str("its requests to the child and the replies (pipe a → line into your program to replay it):\n");
+            let clip = |line: &str| if line.chars().count() > 3000 { format!("{}…", line.chars().take(3000).collect::<String>()) } else { line.to_string() };
+            for call in &self.calls {
+                s.push_str(&format!("→ {}\n← {}\n", clip(&call.request), clip(&call.reply)));
+            }
         }
         s.push_str(&format!("seed: {seed} (rerun with MIDTERM_SEED={seed})"));
         s

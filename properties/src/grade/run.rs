@@ -69,7 +69,11 @@ where
     match result {
         Ok(()) => Verdict::Passed,
         Err(TestError::Fail(why, _)) if not_implemented => Verdict::NotImplemented { message: why.to_string() },
-        Err(TestError::Fail(why, case)) => Verdict::Failed { message: why.to_string(), counterexample: Some(format!("{case:#?}")), figure: draw(&case) },
+        Err(TestError::Fail(why, case)) => {
+            // Run the minimal case once more to record its protocol traffic (if any).
+            let ((), calls) = crate::process::client::transcript_of(|| drop(check(&case)));
+            Verdict::Failed { message: why.to_string(), counterexample: Some(format!("{case:#?}")), figure: draw(&case), calls }
+        }
         Err(TestError::Abort(why)) => Verdict::Errored(format!("the check could not generate its cases: {why}")),
     }
 }
@@ -77,7 +81,7 @@ where
 /// Runs a check without generated inputs (a frozen answer): `Err` is a failure.
 pub fn single(check: impl FnOnce() -> Result<(), TestCaseError>) -> Verdict {
     take_not_implemented();
-    let result = check();
+    let (result, calls) = crate::process::client::transcript_of(check);
     let not_implemented = take_not_implemented();
     let reason = |e: TestCaseError| match e {
         TestCaseError::Fail(r) | TestCaseError::Reject(r) => r.to_string(),
@@ -85,7 +89,7 @@ pub fn single(check: impl FnOnce() -> Result<(), TestCaseError>) -> Verdict {
     match result {
         Ok(()) => Verdict::Passed,
         Err(e) if not_implemented => Verdict::NotImplemented { message: reason(e) },
-        Err(e) => Verdict::Failed { message: reason(e), counterexample: None, figure: None },
+        Err(e) => Verdict::Failed { message: reason(e), counterexample: None, figure: None, calls },
     }
 }
 

@@ -21,6 +21,49 @@ use std::sync::mpsc::{Receiver, RecvTimeoutError};
 use std::sync::Mutex;
 use std::time::Duration;
 
+/// One request of the protocol, and the child's reply line (or why there was none).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Exchange {
+    pub request: String,
+    pub reply: String,
+}
+
+thread_local! {
+    static TRANSCRIPT: std::cell::RefCell<Option<Vec<Exchange>>> = const { std::cell::RefCell::new(None) };
+}
+
+/// The most recent exchanges kept by [`transcript_of`].
+const TRANSCRIPT_KEEP: usize = 16;
+
+/// Runs `f` and returns, with its value, the last exchanges (at most 16) that process
+/// submissions made on this thread meanwhile: what a failing case sent the child, to
+/// replay against it.
+pub fn transcript_of<T>(f: impl FnOnce() -> T) -> (T, Vec<Exchange>) {
+    struct Restore(Option<Vec<Exchange>>);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            let previous = self.0.take();
+            TRANSCRIPT.with(|t| *t.borrow_mut() = previous);
+        }
+    }
+    let restore = Restore(TRANSCRIPT.with(|t| t.replace(Some(Vec::new()))));
+    let value = f();
+    let calls = TRANSCRIPT.with(|t| t.borrow_mut().take()).unwrap_or_default();
+    drop(restore);
+    (value, calls)
+}
+
+fn record(request: &str, reply: &str) {
+    TRANSCRIPT.with(|t| {
+        if let Some(calls) = t.borrow_mut().as_mut() {
+            if calls.len() == TRANSCRIPT_KEEP {
+                calls.remove(0);
+            }
+            calls.push(Exchange { request: request.to_string(), reply: reply.to_string() });
+        }
+    })
+}
+
 struct Running {
     child: Child,
     stdin: ChildStdin,
@@ -181,7 +224,7 @@ impl ProcessSubmission {
         let run = guard.as_mut().expect("started");
         let id = run.next_id;
         run.next_id += 1;
-        let request = json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params});
+        let request = json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}).to_string();
         let fail = |guard: &mut std::sync::MutexGuard<'_, Option<Running>>, why: String| {
             if let Some(r) = guard.take() {
                 r.terminate();
@@ -193,9 +236,16 @@ impl ProcessSubmission {
         }
         let line = match run.lines.recv_timeout(timeout) {
             Ok(l) => l,
-            Err(RecvTimeoutError::Timeout) => return fail(guard, format!("{method}: no answer within {:.1} s (the child was killed and will be restarted)", timeout.as_secs_f64())),
-            Err(RecvTimeoutError::Disconnected) => return fail(guard, format!("{method}: the child process exited before answering (it will be restarted)")),
+            Err(RecvTimeoutError::Timeout) => {
+                record(&request, "(no reply within the timeout)");
+                return fail(guard, format!("{method}: no answer within {:.1} s (the child was killed and will be restarted)", timeout.as_secs_f64()));
+            }
+            Err(RecvTimeoutError::Disconnected) => {
+                record(&request, "(the child exited)");
+                return fail(guard, format!("{method}: the child process exited before answering (it will be restarted)"));
+            }
         };
+        record(&request, &line);
         let excerpt = || line.chars().take(200).collect::<String>();
         let reply: Value = match serde_json::from_str(&line) {
             Ok(v) => v,

@@ -319,6 +319,17 @@ fn the_python_example_gets_its_expected_partial_score() {
     }
     // A Python exception's traceback (on the child's stderr) reaches the report.
     assert!(text.contains("ValueError: singular matrix") && text.contains("the child's stderr meanwhile"), "{text}");
+    // Each failure lists its case's requests and replies; replaying one gives the same reply.
+    let explanation = &text[text.find("check `dynamics_static_wrench`").unwrap()..];
+    let explanation = &explanation[..explanation.find("\nseed: ").unwrap()];
+    let request = explanation.lines().find_map(|l| l.strip_prefix("→ ")).expect("the failing case's requests are listed");
+    let reply = explanation.lines().find_map(|l| l.strip_prefix("← ")).unwrap();
+    assert!(request.contains("dynamics.inverse_dynamics"), "{request}");
+    let mut replay = Command::new("python3").arg(&script).stdin(std::process::Stdio::piped()).stdout(std::process::Stdio::piped()).spawn().unwrap();
+    use std::io::Write;
+    writeln!(replay.stdin.take().unwrap(), "{request}").unwrap();
+    let replayed = replay.wait_with_output().unwrap();
+    assert_eq!(String::from_utf8_lossy(&replayed.stdout).trim(), reply, "replaying the listed request");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
