@@ -112,11 +112,14 @@ fn an_unknown_method_is_not_implemented() {
     assert_eq!(bad["error"]["code"], -32602);
 }
 
-/// The README's worked exchanges, in order: `(request, reply)` from its `→` / `←` lines.
+/// The README's worked exchanges, in order: `(request, reply)` from the `→` / `←` lines of
+/// its "worked requests and responses" block.
 fn readme_exchanges() -> Vec<(Value, Value)> {
     let readme = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md")).unwrap();
+    let start = readme.find("worked requests and responses</summary>").expect("the README's worked exchanges");
+    let block = &readme[start..start + readme[start..].find("</details>").unwrap()];
     let (mut requests, mut replies) = (Vec::new(), Vec::new());
-    for line in readme.lines() {
+    for line in block.lines() {
         if let Some(r) = line.strip_prefix("→ ") {
             requests.push(serde_json::from_str::<Value>(r).unwrap_or_else(|e| panic!("README request is not JSON ({e}): {r}")));
         } else if let Some(r) = line.strip_prefix("← ") {
