@@ -70,8 +70,10 @@ where
         Ok(()) => Verdict::Passed,
         Err(TestError::Fail(why, _)) if not_implemented => Verdict::NotImplemented { message: why.to_string() },
         Err(TestError::Fail(why, case)) => {
-            // Run the minimal case once more to record its protocol traffic (if any).
-            let ((), calls) = crate::process::client::transcript_of(|| drop(check(&case)));
+            // Run the minimal case once more to record its protocol traffic (if any); a
+            // panic of the submission there was already reported by proptest.
+            let rerun = || drop(std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| check(&case))));
+            let ((), calls) = crate::process::client::transcript_of(rerun);
             Verdict::Failed { message: why.to_string(), counterexample: Some(format!("{case:#?}")), figure: draw(&case), calls }
         }
         Err(TestError::Abort(why)) => Verdict::Errored(format!("the check could not generate its cases: {why}")),
