@@ -23,7 +23,7 @@
 //! The exam scales this gradient by ½ (its `nablaH = 0.5*Jm'*(pm−C)/norm(pm−C)`): that is a
 //! step-size choice of the exercise, applied in [`crate::exam::ex1`], never here.
 
-use crate::chain::Chain;
+use crate::chain::{Chain, Joint};
 use crate::error::{ensure_finite, OracleError, Result};
 use crate::kinematics::{forward_kinematics, jacobian_into, point_jacobian, LinkPoint, Pose};
 use crate::vec3::Vec3;
@@ -98,11 +98,11 @@ fn closest_on_segment(a: Vec3<f64>, b: Vec3<f64>, c: Vec3<f64>) -> (f64, Vec3<f6
     (t, a + ab.scale(t))
 }
 
-/// The skeleton pieces of link `i` (1-based): `(start, end)` in base coordinates and in
-/// frame-`i` coordinates.
-fn pieces(frames: &[Pose<f64>], i: usize) -> Vec<([Vec3<f64>; 2], [Vec3<f64>; 2])> {
+/// The skeleton pieces of link `i` (1-based) with `d_i` its DH offset at this
+/// configuration: `(start, end)` in base coordinates and in frame-`i` coordinates.
+fn pieces(frames: &[Pose<f64>], i: usize, d: f64) -> Vec<([Vec3<f64>; 2], [Vec3<f64>; 2])> {
     let (prev, this) = (frames[i - 1], frames[i]);
-    let knee = prev.pos + prev.z().scale(this.pos.dot(prev.z()) - prev.pos.dot(prev.z()));
+    let knee = prev.pos + prev.z().scale(d);
     let to_local = |p: Vec3<f64>| this.rot.tr_mul(p - this.pos);
     let mut out = Vec::new();
     for (s, e) in [(prev.pos, knee), (knee, this.pos)] {
@@ -147,9 +147,17 @@ pub fn clearance(chain: &Chain, q: &[f64], obstacle: &Obstacle) -> Result<Cleara
     let mut candidates = Vec::new();
     for i in 1..=chain.dof() {
         let mut best: Option<PieceClosest> = None;
-        for (k, (world, local)) in pieces(&frames, i).into_iter().enumerate() {
+        // The start of link i's first piece is the vertex O_{i−1}, fixed on link i−1, unless
+        // a prismatic joint sits at d_i = 0: then the axis piece has no length and the first
+        // piece starts at the knee K_i = O_{i−1}, a point of link i that moves with q_i. The
+        // vertex and the knee are then two material points at one place, whose branches of
+        // H differ by u·z_{i−1} in ∂/∂q_i: a kink, reported as a tie below.
+        let link = chain.links()[i - 1];
+        let d = link.theta_d(q[i - 1]).1;
+        let knee_is_vertex = link.joint == Joint::Prismatic && d == 0.0;
+        for (k, (world, local)) in pieces(&frames, i, d).into_iter().enumerate() {
             let (t, position) = closest_on_segment(world[0], world[1], c);
-            let point = if k == 0 && t == 0.0 {
+            let point = if k == 0 && t == 0.0 && !knee_is_vertex {
                 LinkPoint { link: i - 1, local: Vec3::zero() }
             } else {
                 LinkPoint { link: i, local: local[0] + (local[1] - local[0]).scale(t) }

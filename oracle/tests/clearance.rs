@@ -74,3 +74,45 @@ fn spatial_link_skeleton_goes_along_the_joint_axis_then_the_common_normal() {
     assert_abs_diff_eq!(c.closest.distance, 0.5, epsilon = 1e-15);
     assert_abs_diff_eq!(c.closest.position.0[2], 1.0, epsilon = 1e-15);
 }
+
+/// A revolute link along `x₀`, then a prismatic joint (axis `z₁`) at `d₂ = 0` and a link
+/// along `x₂`: the skeleton is the `x` axis from 0 to 2, and `O₁ = K₂ = (1, 0, 0)`.
+fn revolute_then_prismatic() -> Chain {
+    Chain::new(vec![oracle::chain::DhLink::revolute(0.0, 1.0, 0.0, 0.0), oracle::chain::DhLink::prismatic(0.0, 1.0, 0.0, 0.0)]).unwrap()
+}
+
+/// **A prismatic joint at `d_i = 0` whose vertex is the closest point is a kink of `H`.**
+/// With `C = (1, −1, 1)`, `P_m = O₁` and `u·z₁ = −1/√2`: moving `q₂ > 0` brings link 2 (and
+/// the knee `K₂`) towards `C` at rate `1/√2`, moving `q₂ < 0` leaves `O₁` closest, so the
+/// one-sided derivatives are `−1/√2` and `0`, and `∇H` does not exist: a tie between the
+/// vertex (link 1) and the knee (link 2).
+#[test]
+fn prismatic_joint_at_zero_offset_under_the_closest_point_is_a_kink() {
+    let arm = revolute_then_prismatic();
+    let obstacle = Obstacle::new(Vec3([1.0, -1.0, 1.0]), 0.2).unwrap();
+    let h = |q2: f64| clearance(&arm, &[0.0, q2], &obstacle).unwrap().clearance;
+    let e = 1e-6;
+    assert_abs_diff_eq!((h(e) - h(0.0)) / e, -0.5f64.sqrt(), epsilon = 1e-5);
+    assert_abs_diff_eq!((h(0.0) - h(-e)) / e, 0.0, epsilon = 1e-5);
+    let c = clearance(&arm, &[0.0, 0.0], &obstacle).unwrap();
+    assert_eq!(c.ties.len(), 1, "the knee of link 2 ties with the vertex O₁: {:?}", c.ties);
+    assert!(matches!(c.gradient(&arm, &[0.0, 0.0]), Err(OracleError::NonUniqueClosestPoint { .. })));
+    // Away from d₂ = 0 the gradient exists and is J_mᵀ u.
+    for q2 in [0.3, -0.3] {
+        let c = clearance(&arm, &[0.0, q2], &obstacle).unwrap();
+        let g = c.gradient(&arm, &[0.0, q2]).unwrap();
+        assert_abs_diff_eq!(g[1], (h(q2 + e) - h(q2 - e)) / (2.0 * e), epsilon = 1e-6);
+    }
+}
+
+/// The same arm with `C` in the plane `z = 0` (`u·z₁ = 0`): both branches have the same
+/// gradient, `H` is differentiable, and no tie is reported.
+#[test]
+fn prismatic_joint_at_zero_offset_with_the_axis_across_u_is_smooth() {
+    let arm = revolute_then_prismatic();
+    let obstacle = Obstacle::new(Vec3([1.0, -1.0, 0.0]), 0.2).unwrap();
+    let c = clearance(&arm, &[0.0, 0.0], &obstacle).unwrap();
+    assert!(c.ties.is_empty(), "{:?}", c.ties);
+    let g = c.gradient(&arm, &[0.0, 0.0]).unwrap();
+    assert_eq!(g[1], 0.0);
+}
