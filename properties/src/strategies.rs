@@ -195,11 +195,12 @@ fn unambiguous_rank(j2: &Mat<f64>, j1: &Mat<f64>) -> bool {
 
 pub fn tp_case() -> impl Strategy<Value = TpCase> {
     let local = (scaled(-10..=0, 0.1), scaled(-3..=3, 0.1), scaled(-3..=3, 0.1));
-    (redundant_arm(), 1..=6usize, local, (vector(3), vector(3), vector(3), vector(3)), vector(7), scaled(1..=20, 0.1))
-        .prop_map(|(arm, link, (x, y, z), (v1, v2, u, s), w, alpha)| {
+    (redundant_arm(), 0..60usize, local, (vector(3), vector(3), vector(3), vector(3)), vector(7), scaled(1..=20, 0.1))
+        .prop_map(|(arm, k, (x, y, z), (v1, v2, u, s), w, alpha)| {
             let (m, n) = (arm.task_rows, arm.chain.dof());
-            // A point on links 1..n−1 (the draw shrinks towards link 1).
-            let link = link.min(n - 1);
+            // A point on links 1..n−1, uniformly (60 is a multiple of every n − 1 ≤ 6); the
+            // draw shrinks towards link 1.
+            let link = 1 + k % (n - 1);
             let local = if m == 2 { Vec3([x, 0.0, 0.0]) } else { Vec3([x, y, z]) };
             let point = LinkPoint { link, local };
             let (v1, v2, u, s, w) = (truncated(&v1, m), truncated(&v2, m), truncated(&u, m), truncated(&s, m), truncated(&w, n));
