@@ -255,13 +255,7 @@ fn a_hung_childs_own_children_are_killed_too() {
     assert!(matches!(child.pseudoinverse(j.as_ref()), Err(Unavailable::Failed(_))));
     drop(child);
     std::thread::sleep(Duration::from_millis(200));
-    let alive: Vec<String> = std::fs::read_dir("/proc")
-        .unwrap()
-        .filter_map(|e| std::fs::read(e.ok()?.path().join("cmdline")).ok())
-        .map(|c| String::from_utf8_lossy(&c).replace('\0', " "))
-        .filter(|c| c.contains(&format!("sleep {marker}")))
-        .collect();
-    assert!(alive.is_empty(), "left running: {alive:?}");
+    assert_none_running(&format!("sleep {marker}"));
 }
 
 /// The Python example (`example-submission/python/student.py`, standard library only)
@@ -383,13 +377,7 @@ fn grading_ends_with_no_child_left_running() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(String::from_utf8_lossy(&out.stdout).contains("exceeded the time budget"));
     std::thread::sleep(Duration::from_millis(300));
-    let alive: Vec<String> = std::fs::read_dir("/proc")
-        .unwrap()
-        .filter_map(|e| std::fs::read(e.ok()?.path().join("cmdline")).ok())
-        .map(|c| String::from_utf8_lossy(&c).replace('\0', " "))
-        .filter(|c| c.contains(&format!("sleep {marker}")))
-        .collect();
-    assert!(alive.is_empty(), "left running: {alive:?}");
+    assert_none_running(&format!("sleep {marker}"));
 }
 
 /// A child writing an endless reply line is cut off at the cap (memory stays bounded), the
@@ -402,4 +390,15 @@ fn an_oversized_reply_is_cut_off() {
         Err(Unavailable::Failed(why)) => assert!(why.contains("longer than 16 MiB"), "{why}"),
         other => panic!("expected a failure, got {other:?}"),
     }
+}
+
+/// Fails listing every process whose command line contains `needle` (read from /proc).
+fn assert_none_running(needle: &str) {
+    let alive: Vec<String> = std::fs::read_dir("/proc")
+        .unwrap()
+        .filter_map(|e| std::fs::read(e.ok()?.path().join("cmdline")).ok())
+        .map(|c| String::from_utf8_lossy(&c).replace('\0', " "))
+        .filter(|c| c.contains(needle))
+        .collect();
+    assert!(alive.is_empty(), "left running: {alive:?}");
 }
