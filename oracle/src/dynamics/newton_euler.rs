@@ -121,42 +121,34 @@ pub(crate) fn forward_recursion<T: Real>(
     let (mut omega, mut domega) = (Vec3::zero(), Vec3::zero());
     let mut acc = Vec3::lift(Vec3(gravity.map(|g| -g)));
     let mut base_rot = Mat3::identity();
+    let at_rest = dq.is_none() && ddq.is_none();
     for (i, link) in dh.iter().enumerate() {
         let frame = LinkFrame::new(link, q[i]);
         let (rot, r, z) = (frame.rot, frame.r, frame.axis);
         let qd = dq.map_or(zero, |v| v[i]);
         let qdd = ddq.map_or(zero, |v| v[i]);
         let acc_prev = rot.tr_mul(acc);
-        if dq.is_none() && ddq.is_none() {
-            // at rest: ω = ω̇ = 0 throughout, only the base acceleration −g propagates
+        if at_rest {
+            // ω = ω̇ = 0 throughout, only the base acceleration −g propagates
             acc = acc_prev;
-            if track_base_rot {
-                base_rot = base_rot * rot;
-            }
-            out.push(LinkMotion {
-                frame,
-                omega,
-                domega,
-                acc,
-            });
-            continue;
-        }
-        let omega_prev = rot.tr_mul(omega);
-        let domega_prev = rot.tr_mul(domega);
-        match link.joint {
-            Joint::Revolute => {
-                omega = omega_prev + z.scale(qd);
-                domega = domega_prev + z.scale(qdd) + omega_prev.cross(z).scale(qd);
-                acc = acc_prev + domega.cross(r) + omega.cross(omega.cross(r));
-            }
-            Joint::Prismatic => {
-                omega = omega_prev;
-                domega = domega_prev;
-                acc = acc_prev
-                    + domega.cross(r)
-                    + omega.cross(omega.cross(r))
-                    + omega.cross(z).scale(qd + qd)
-                    + z.scale(qdd);
+        } else {
+            let omega_prev = rot.tr_mul(omega);
+            let domega_prev = rot.tr_mul(domega);
+            match link.joint {
+                Joint::Revolute => {
+                    omega = omega_prev + z.scale(qd);
+                    domega = domega_prev + z.scale(qdd) + omega_prev.cross(z).scale(qd);
+                    acc = acc_prev + domega.cross(r) + omega.cross(omega.cross(r));
+                }
+                Joint::Prismatic => {
+                    omega = omega_prev;
+                    domega = domega_prev;
+                    acc = acc_prev
+                        + domega.cross(r)
+                        + omega.cross(omega.cross(r))
+                        + omega.cross(z).scale(qd + qd)
+                        + z.scale(qdd);
+                }
             }
         }
         if track_base_rot {
