@@ -76,6 +76,9 @@ impl Running {
     /// Kills the child and everything it started (its process group, on Unix) and reaps it,
     /// so that no zombie or orphan is left.
     fn terminate(mut self) {
+        // Unregistered first: once reaped, its pid may belong to another process.
+        #[cfg(unix)]
+        interrupt::unregister(self.child.id());
         #[cfg(unix)]
         if let Ok(pid) = i32::try_from(self.child.id()) {
             // SAFETY: kill(2) with a negative pid signals the process group the child leads
@@ -86,6 +89,72 @@ impl Running {
         }
         let _ = self.child.kill();
         let _ = self.child.wait();
+    }
+}
+
+/// Children killed when the harness itself is interrupted (SIGINT, SIGTERM, SIGHUP).
+///
+/// A child leads its own process group, so a Ctrl-C at the terminal does not reach it; and a
+/// child that does not read its stdin would outlive the harness. The handler kills every
+/// registered group, then lets the signal take its default course.
+#[cfg(unix)]
+mod interrupt {
+    use std::sync::atomic::{AtomicI32, Ordering};
+    use std::sync::Once;
+
+    /// Live process groups (0 = free slot). More children than slots are still killed at
+    /// the end as usual, only not on an interrupt.
+    static GROUPS: [AtomicI32; 64] = [const { AtomicI32::new(0) }; 64];
+    static INSTALL: Once = Once::new();
+    const SIGNALS: [libc::c_int; 3] = [libc::SIGINT, libc::SIGTERM, libc::SIGHUP];
+
+    extern "C" fn on_signal(signal: libc::c_int) {
+        // Only async-signal-safe calls: atomics, kill(2), signal(2), raise(3).
+        for slot in &GROUPS {
+            let pid = slot.load(Ordering::SeqCst);
+            if pid > 0 {
+                // SAFETY: kill(2) signals the child's process group; no memory is touched.
+                unsafe {
+                    libc::kill(-pid, libc::SIGKILL);
+                }
+            }
+        }
+        // SAFETY: restoring the default disposition and re-raising ends the harness as
+        // the signal would have.
+        unsafe {
+            libc::signal(signal, libc::SIG_DFL);
+            libc::raise(signal);
+        }
+    }
+
+    pub(super) fn register(pid: u32) {
+        INSTALL.call_once(|| {
+            for signal in SIGNALS {
+                // SAFETY: `on_signal` is an `extern "C" fn(c_int)` that only makes
+                // async-signal-safe calls. A signal the caller chose to ignore stays ignored.
+                unsafe {
+                    let handler = on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
+                    if libc::signal(signal, handler) == libc::SIG_IGN {
+                        libc::signal(signal, libc::SIG_IGN);
+                    }
+                }
+            }
+        });
+        let Ok(pid) = i32::try_from(pid) else { return };
+        for slot in &GROUPS {
+            if slot.compare_exchange(0, pid, Ordering::SeqCst, Ordering::SeqCst).is_ok() {
+                return;
+            }
+        }
+    }
+
+    pub(super) fn unregister(pid: u32) {
+        let Ok(pid) = i32::try_from(pid) else { return };
+        for slot in &GROUPS {
+            if slot.compare_exchange(pid, 0, Ordering::SeqCst, Ordering::SeqCst).is_ok() {
+                return;
+            }
+        }
     }
 }
 
@@ -158,6 +227,8 @@ impl ProcessSubmission {
             .spawn()
             .map_err(|e| format!("cannot start `{}`: {e}", self.command))?;
         self.group.store(child.id(), std::sync::atomic::Ordering::SeqCst);
+        #[cfg(unix)]
+        interrupt::register(child.id());
         let stdin = child.stdin.take().ok_or("no stdin")?;
         let stdout = child.stdout.take().ok_or("no stdout")?;
         let child_stderr = child.stderr.take().ok_or("no stderr")?;

@@ -380,6 +380,32 @@ fn grading_ends_with_no_child_left_running() {
     assert_none_running(&format!("sleep {marker}"));
 }
 
+/// Ctrl-C on the harness (SIGINT to it alone: a child leads its own process group) kills
+/// the children it started, with what they started, before the harness ends by the signal.
+#[test]
+fn an_interrupted_harness_leaves_no_child_running() {
+    let marker = format!("{}.{}", 600 + std::process::id() % 97, std::process::id() % 1000);
+    let needle = format!("sleep {marker}");
+    let mut harness = Command::new(midterm())
+        .args(["grade", "--cmd", &format!("{needle} & {needle}"), "--timeout", "60"])
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + Duration::from_secs(20);
+    while !running(&needle).iter().any(|c| c.starts_with(&needle)) {
+        assert!(std::time::Instant::now() < deadline, "the child never started");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // SAFETY: signals the harness process this test started.
+    unsafe {
+        libc::kill(harness.id() as i32, libc::SIGINT);
+    }
+    let status = harness.wait().unwrap();
+    assert_eq!(std::os::unix::process::ExitStatusExt::signal(&status), Some(libc::SIGINT), "{status:?}");
+    std::thread::sleep(Duration::from_millis(200));
+    assert_none_running(&needle);
+}
+
 /// A child writing an endless reply line is cut off at the cap (memory stays bounded), the
 /// call fails saying so, and the child is killed.
 #[test]
@@ -392,13 +418,18 @@ fn an_oversized_reply_is_cut_off() {
     }
 }
 
-/// Fails listing every process whose command line contains `needle` (read from /proc).
-fn assert_none_running(needle: &str) {
-    let alive: Vec<String> = std::fs::read_dir("/proc")
+/// The command lines (read from /proc) that contain `needle`.
+fn running(needle: &str) -> Vec<String> {
+    std::fs::read_dir("/proc")
         .unwrap()
         .filter_map(|e| std::fs::read(e.ok()?.path().join("cmdline")).ok())
         .map(|c| String::from_utf8_lossy(&c).replace('\0', " "))
         .filter(|c| c.contains(needle))
-        .collect();
+        .collect()
+}
+
+/// Fails listing every process whose command line contains `needle`.
+fn assert_none_running(needle: &str) {
+    let alive = running(needle);
     assert!(alive.is_empty(), "left running: {alive:?}");
 }
