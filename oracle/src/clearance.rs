@@ -145,16 +145,32 @@ pub fn clearance(chain: &Chain, q: &[f64], obstacle: &Obstacle) -> Result<Cleara
     let c = obstacle.center;
     let mut per_link = Vec::with_capacity(chain.dof());
     let mut candidates = Vec::new();
+    // Whether each candidate is a point piece (no length), in skeleton order.
+    let mut is_point = Vec::new();
     for i in 1..=chain.dof() {
         let mut best: Option<PieceClosest> = None;
+        let mut push = |cand: PieceClosest, point_piece: bool, best: &mut Option<PieceClosest>| {
+            candidates.push(cand);
+            is_point.push(point_piece);
+            if best.is_none_or(|b| cand.distance < b.distance) {
+                *best = Some(cand);
+            }
+        };
         // The start of link i's first piece is the vertex O_{i−1}, fixed on link i−1, unless
         // a prismatic joint sits at d_i = 0: then the axis piece has no length and the first
         // piece starts at the knee K_i = O_{i−1}, a point of link i that moves with q_i. The
         // vertex and the knee are then two material points at one place, whose branches of
-        // H differ by u·z_{i−1} in ∂/∂q_i: a kink, reported as a tie below.
+        // H differ by u·z_{i−1} in ∂/∂q_i: a kink, reported as a tie below. The vertex is
+        // listed as a point of its own (for i ≥ 2 it is also the end of link i−1; for i = 1
+        // it is nowhere else).
         let link = chain.links()[i - 1];
         let d = link.theta_d(q[i - 1]).1;
         let knee_is_vertex = link.joint == Joint::Prismatic && d == 0.0;
+        if knee_is_vertex {
+            let position = frames[i - 1].pos;
+            let vertex = PieceClosest { point: LinkPoint { link: i - 1, local: Vec3::zero() }, skeleton_link: i, t: 0.0, position, distance: (position - c).norm() };
+            push(vertex, true, &mut best);
+        }
         for (k, (world, local)) in pieces(&frames, i, d).into_iter().enumerate() {
             let (t, position) = closest_on_segment(world[0], world[1], c);
             let point = if k == 0 && t == 0.0 && !knee_is_vertex {
@@ -162,23 +178,35 @@ pub fn clearance(chain: &Chain, q: &[f64], obstacle: &Obstacle) -> Result<Cleara
             } else {
                 LinkPoint { link: i, local: local[0] + (local[1] - local[0]).scale(t) }
             };
-            let cand = PieceClosest { point, skeleton_link: i, t, position, distance: (position - c).norm() };
-            candidates.push(cand);
-            if best.is_none_or(|b| cand.distance < b.distance) {
-                best = Some(cand);
-            }
+            push(PieceClosest { point, skeleton_link: i, t, position, distance: (position - c).norm() }, world[0] == world[1], &mut best);
         }
         per_link.push(best.expect("every link has a piece"));
     }
-    // A piece whose closest point is clamped to a vertex shared with the next (previous)
-    // piece, while that piece's closest point lies beyond the vertex, is not a local minimum
-    // of the distance over the skeleton: the neighbour is at least as close. Drop it.
+    // A candidate at a vertex (a piece's closest point clamped to its start or end, or a
+    // point piece) is not a local minimum of the distance over the skeleton when the
+    // neighbouring piece with length on that side (the skeleton is one continuous polyline;
+    // point pieces in between sit at the same place) has its closest point beyond the
+    // vertex: that piece is strictly closer. Drop it.
     let all = candidates;
+    let neighbour = |k: usize, ahead: bool| {
+        let mut j = k;
+        loop {
+            j = if ahead { j + 1 } else { j.checked_sub(1)? };
+            if j >= all.len() {
+                return None;
+            }
+            if !is_point[j] {
+                return Some(&all[j]);
+            }
+        }
+    };
     let candidates: Vec<PieceClosest> = (0..all.len())
         .filter(|&k| {
             let c = &all[k];
-            let dominated_ahead = c.t == 1.0 && k + 1 < all.len() && all[k + 1].t > 0.0;
-            let dominated_behind = c.t == 0.0 && k > 0 && all[k - 1].t < 1.0;
+            let at_end = is_point[k] || c.t == 1.0;
+            let at_start = is_point[k] || c.t == 0.0;
+            let dominated_ahead = at_end && neighbour(k, true).is_some_and(|n| n.t > 0.0);
+            let dominated_behind = at_start && neighbour(k, false).is_some_and(|n| n.t < 1.0);
             !(dominated_ahead || dominated_behind)
         })
         .map(|k| all[k])

@@ -116,3 +116,42 @@ fn prismatic_joint_at_zero_offset_with_the_axis_across_u_is_smooth() {
     let g = c.gradient(&arm, &[0.0, 0.0]).unwrap();
     assert_eq!(g[1], 0.0);
 }
+
+/// **A prismatic first joint at `d₁ = 0` under the closest point is a kink at the base.**
+/// A zero-length prismatic link (`a₁ = d₁ = 0`) and `C = (0, 0, −0.1)`: moving `q₁ > 0`
+/// grows the axis piece away from `C` (the base vertex `O₀` stays closest, slope 0), moving
+/// `q₁ < 0` grows it towards `C` (slope 1). The base vertex (link 0) ties with `O₁` (link 1).
+/// (The shrunk counterexample of `clearance_gradient_of_spatial_chains_matches_finite_differences`:
+/// the oracle used to return the one-sided `∇H = 1`.)
+#[test]
+fn prismatic_first_joint_at_zero_offset_is_a_kink_at_the_base() {
+    let arm = Chain::new(vec![oracle::chain::DhLink::prismatic(0.0, 0.0, 0.0, 0.0)]).unwrap();
+    let obstacle = Obstacle::new(Vec3([0.0, 0.0, -0.1]), 0.1).unwrap();
+    let h = |q1: f64| clearance(&arm, &[q1], &obstacle).unwrap().clearance;
+    let e = 1e-6;
+    assert_abs_diff_eq!((h(e) - h(0.0)) / e, 0.0, epsilon = 1e-9);
+    assert_abs_diff_eq!((h(0.0) - h(-e)) / e, 1.0, epsilon = 1e-9);
+    let c = clearance(&arm, &[0.0], &obstacle).unwrap();
+    assert_eq!(c.ties.len(), 1, "{:?}", c.ties);
+    assert!(matches!(c.gradient(&arm, &[0.0]), Err(OracleError::NonUniqueClosestPoint { .. })));
+}
+
+/// **Every material point at a stack of zero-length prismatic pieces is a candidate.** Link 1
+/// is a zero-length prismatic link and link 2 a prismatic joint at `d₂ = 0` with `a₂ = 0.5`:
+/// the base vertex (link 0), `O₁` (link 1) and the knee `K₂` (link 2) all sit at the origin,
+/// the closest point to `C = (−0.3, 0, −0.4)`, with `u·z = 0.8`. Their branches of `H` have
+/// gradients `(0, 0)`, `(0.8, 0)` and `(0.8, 0.8)`: two ties, and one-sided slopes 0 and 0.8
+/// in `q₂`. (A point piece must not hide the knee behind it as a "dominating" neighbour.)
+#[test]
+fn stacked_zero_length_prismatic_pieces_are_all_candidates() {
+    use oracle::chain::DhLink;
+    let arm = Chain::new(vec![DhLink::prismatic(0.0, 0.0, 0.0, 0.0), DhLink::prismatic(0.0, 0.5, 0.0, 0.0)]).unwrap();
+    let obstacle = Obstacle::new(Vec3([-0.3, 0.0, -0.4]), 0.1).unwrap();
+    let h = |q2: f64| clearance(&arm, &[0.0, q2], &obstacle).unwrap().clearance;
+    let e = 1e-6;
+    assert_abs_diff_eq!((h(e) - h(0.0)) / e, 0.0, epsilon = 1e-6);
+    assert_abs_diff_eq!((h(0.0) - h(-e)) / e, 0.8, epsilon = 1e-6);
+    let c = clearance(&arm, &[0.0, 0.0], &obstacle).unwrap();
+    assert_eq!(c.ties.len(), 2, "{:?}", c.ties);
+    assert!(matches!(c.gradient(&arm, &[0.0, 0.0]), Err(OracleError::NonUniqueClosestPoint { .. })));
+}

@@ -209,7 +209,7 @@ pub fn tp_case() -> impl Strategy<Value = TpCase> {
         .prop_filter("J₂ P₁ of unambiguous numerical rank", |c| unambiguous_rank(&c.j2, &c.j1))
 }
 
-/// A planar arm and a circular obstacle with a unique closest point (see module doc).
+/// A chain, its configuration and an obstacle with a unique closest point (see module doc).
 #[derive(Clone, Debug)]
 pub struct ClearanceCase {
     pub chain: Chain,
@@ -228,10 +228,28 @@ fn tie_gap(case: &ClearanceCase) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// A planar 2R–6R arm (links in [0.3, 1.5] m) and a circle: centre in [−3, 3]² m, radius
+/// in [0.1, 1] m (steps of 0.1 m), with a unique closest point (see the module doc).
 pub fn clearance_case() -> impl Strategy<Value = ClearanceCase> {
-    let center = (scaled(-30..=30, 0.1), scaled(-30..=30, 0.1));
-    (planar_chain(2..=6), joint_values(6), center, scaled(1..=10, 0.1))
-        .prop_map(|(chain, values, (x, y), r)| ClearanceCase { q: configuration_of(&chain, &values), chain, obstacle: Obstacle::new(Vec3([x, y, 0.0]), r).expect("valid obstacle") })
+    let center = (scaled(-30..=30, 0.1), scaled(-30..=30, 0.1), Just(0.0));
+    well_posed_clearance(planar_chain(2..=6), center)
+}
+
+/// A spatial 1–6-joint chain with revolute and prismatic joints ([`spatial_chain`], so
+/// links have knees `K_i ≠ O_{i−1}` and prismatic joints change their lengths) and a sphere:
+/// centre in [−2, 2]³ m, radius in [0.1, 1] m, with a unique closest point. For the
+/// oracle's own theorems: the graded clearance checks stay with the exam's planar arm.
+/// Prismatic offsets `d_i + q_i` are multiples of 0.1 m, so an axis piece has length exactly
+/// zero (a kink, filtered out as a tie) or at least 0.1 m: no kink lies within the
+/// finite-difference step.
+pub fn spatial_clearance_case() -> impl Strategy<Value = ClearanceCase> {
+    let center = (scaled(-20..=20, 0.1), scaled(-20..=20, 0.1), scaled(-20..=20, 0.1));
+    well_posed_clearance(spatial_chain(1..=6), center)
+}
+
+fn well_posed_clearance(chain: impl Strategy<Value = Chain>, center: impl Strategy<Value = (f64, f64, f64)>) -> impl Strategy<Value = ClearanceCase> {
+    (chain, joint_values(6), center, scaled(1..=10, 0.1))
+        .prop_map(|(chain, values, (x, y, z), r)| ClearanceCase { q: configuration_of(&chain, &values), chain, obstacle: Obstacle::new(Vec3([x, y, z]), r).expect("valid obstacle") })
         .prop_filter("unique closest point with a margin, away from the centre", |c| {
             let clr = clearance(&c.chain, &c.q, &c.obstacle).expect("valid case");
             clr.closest.distance >= 0.05 && tie_gap(c) >= TIE_MARGIN

@@ -11,7 +11,7 @@ use oracle::exam::ex2::Ex2Fixture;
 use oracle::vec3::Vec3;
 use properties::contract::{Dynamics, EnergyDecrease, Ex2Model, Redundancy};
 use properties::strategies::exam::ex4_case;
-use properties::strategies::{clearance_case, pg_case, tp_case};
+use properties::strategies::{clearance_case, pg_case, spatial_clearance_case, tp_case};
 use properties::submissions::{Independent, Oracle};
 use properties::theorems::{clearance, energy, falsify, redundancy};
 
@@ -373,6 +373,18 @@ fn clearance_theorems_accept_the_independent_implementation() {
     let s = &Independent;
     no_counterexample("clearance_is_brute_force_minimum", falsify(clearance_case(), CASES, |c| clearance::clearance_is_brute_force_minimum(s, c)));
     no_counterexample("clearance_gradient_matches_finite_differences", falsify(clearance_case(), CASES, |c| clearance::clearance_gradient_matches_finite_differences(s, c)));
+}
+
+/// On spatial chains with prismatic joints (knees, sliding axis pieces) the independent
+/// clearance passes the theorems and agrees with the oracle: two implementations of the
+/// skeleton convention, written apart, checked against each other and against brute force.
+#[test]
+fn clearance_of_spatial_chains_agrees_with_the_independent_implementation() {
+    oracle::init();
+    let s = &Independent;
+    no_counterexample("clearance_is_brute_force_minimum", falsify(spatial_clearance_case(), CASES, |c| clearance::clearance_is_brute_force_minimum(s, c)));
+    no_counterexample("clearance_gradient_matches_finite_differences", falsify(spatial_clearance_case(), CASES, |c| clearance::clearance_gradient_matches_finite_differences(s, c)));
+    no_counterexample("clearance_matches_oracle", falsify(spatial_clearance_case(), CASES, |c| clearance::clearance_matches_oracle(s, c)));
 }
 
 #[test]

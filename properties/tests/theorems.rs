@@ -2,7 +2,7 @@
 
 use proptest::prelude::*;
 use properties::config;
-use properties::strategies::{clearance_case, pg_case, tp_case};
+use properties::strategies::{clearance_case, pg_case, spatial_clearance_case, tp_case};
 use properties::submissions::Oracle;
 use properties::theorems::{clearance, redundancy};
 
@@ -57,6 +57,16 @@ proptest! {
 
     #[test]
     fn clearance_gradient_matches_finite_differences(c in clearance_case()) {
+        clearance::clearance_gradient_matches_finite_differences(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn clearance_of_spatial_chains_is_brute_force_minimum(c in spatial_clearance_case()) {
+        clearance::clearance_is_brute_force_minimum(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn clearance_gradient_of_spatial_chains_matches_finite_differences(c in spatial_clearance_case()) {
         clearance::clearance_gradient_matches_finite_differences(&Oracle, &c)?;
     }
 }

@@ -404,10 +404,14 @@ impl Redundancy for Independent {
         // to the vertex it shares with a neighbour whose own closest point lies beyond that
         // vertex is not a local minimum (the neighbour is closer): it is no rival.
         let tol = 1e-9 * dist.max(1.0);
+        // A zero-length link's point (t = NaN) is both a start and an end; the neighbour on
+        // each side is the nearest piece with length (the polyline is continuous).
         let local_minimum = |k: usize| {
             let t = cands[k].3;
-            let ahead = t == 1.0 && k + 1 < cands.len() && cands[k + 1].3 > 0.0;
-            let behind = t == 0.0 && k > 0 && cands[k - 1].3 < 1.0;
+            let next = cands[k + 1..].iter().find(|c| !c.3.is_nan());
+            let prev = cands[..k].iter().rev().find(|c| !c.3.is_nan());
+            let ahead = (t == 1.0 || t.is_nan()) && next.is_some_and(|n| n.3 > 0.0);
+            let behind = (t == 0.0 || t.is_nan()) && prev.is_some_and(|p| p.3 < 1.0);
             !(ahead || behind)
         };
         if (0..cands.len()).any(|k| local_minimum(k) && cands[k].0 - dist <= tol && norm(sub(cands[k].1, pm)) > tol) {

@@ -11,21 +11,26 @@ use proptest::test_runner::TestCaseError;
 pub const SAMPLES_PER_LINK: usize = 2000;
 
 /// **H equals the brute-force minimum over the skeleton, within the sampling bound.**
-/// Sampling each link segment of length `L` at `N + 1` equally spaced points gives
-/// `H_N` with `H ≤ H_N ≤ H + L_max/(2N)`, because the distance is 1-Lipschitz along the
-/// segment and the true closest point is within `L/(2N)` of a sample.
-/// Hypothesis: planar chain (segments `O_{i−1} O_i`).
+/// Link `i`'s skeleton is the polyline `O_{i−1} → K_i → O_i` with the knee
+/// `K_i = O_i − a_i x_i` (a segment `O_{i−1} O_i` for a planar arm, where `K_i = O_{i−1}`).
+/// Sampling each piece of length `L` at `N + 1` equally spaced points gives `H_N` with
+/// `H ≤ H_N ≤ H + L_max/(2N)`, because the distance is 1-Lipschitz along the piece and
+/// the true closest point is within `L/(2N)` of a sample.
+/// Hypothesis: none beyond a valid chain and obstacle (the knee is computed here from the
+/// frames, independently of the oracle's skeleton).
 pub fn clearance_is_brute_force_minimum<S: Redundancy + ?Sized>(s: &S, c: &ClearanceCase) -> Result<(), TestCaseError> {
     let h = answer("clearance", s.clearance(&c.chain, &c.q, &c.obstacle))?.clearance;
     let frames = forward_kinematics(&c.chain, &c.q).map_err(|e| TestCaseError::reject(e.to_string()))?;
     let n = SAMPLES_PER_LINK;
     let (mut best, mut longest) = (f64::INFINITY, 0.0f64);
-    for w in frames.windows(2) {
-        let (a, b) = (w[0].pos, w[1].pos);
-        longest = longest.max((b - a).norm());
-        for k in 0..=n {
-            let p = a + (b - a).scale(k as f64 / n as f64);
-            best = best.min((p - c.obstacle.center).norm());
+    for (link, w) in c.chain.links().iter().zip(frames.windows(2)) {
+        let knee = w[1].pos - w[1].rot.col(0).scale(link.a);
+        for (a, b) in [(w[0].pos, knee), (knee, w[1].pos)] {
+            longest = longest.max((b - a).norm());
+            for k in 0..=n {
+                let p = a + (b - a).scale(k as f64 / n as f64);
+                best = best.min((p - c.obstacle.center).norm());
+            }
         }
     }
     let sampled = best - c.obstacle.radius;
