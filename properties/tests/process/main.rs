@@ -406,6 +406,30 @@ fn an_interrupted_harness_leaves_no_child_running() {
     assert_none_running(&needle);
 }
 
+/// The README's Python skeleton speaks the protocol: its one method answers, the others are
+/// "not implemented", and an exception inside a method is a failed call, not a dead child.
+#[test]
+fn the_readme_python_skeleton_speaks_the_protocol() {
+    let readme = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md")).unwrap();
+    let start = readme.find("```python\nimport json, sys").expect("the README's Python skeleton") + "```python\n".len();
+    let code = &readme[start..start + readme[start..].find("```").unwrap()];
+    let dir = std::env::temp_dir().join(format!("midterm-skeleton-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let script = dir.join("skeleton.py");
+    std::fs::write(&script, code).unwrap();
+    let child = ProcessSubmission::new(&format!("python3 {}", script.display()), Duration::from_secs(10)).unwrap();
+    let p = child.pseudoinverse(faer::mat![[4.0]].as_ref()).unwrap();
+    assert_eq!((p.nrows(), p.ncols(), p[(0, 0)]), (1, 1, 0.25));
+    assert!(matches!(child.task_priority(faer::mat![[1.0]].as_ref(), &faer::col![1.0], faer::mat![[1.0]].as_ref(), &faer::col![1.0]), Err(Unavailable::NotImplemented)));
+    match child.pseudoinverse(faer::mat![[1.0, 2.0]].as_ref()) {
+        Err(Unavailable::Failed(why)) => assert!(why.contains("ValueError"), "{why}"),
+        other => panic!("a 1×2 matrix is beyond the skeleton: {other:?}"),
+    }
+    assert_eq!(child.pseudoinverse(faer::mat![[2.0]].as_ref()).unwrap()[(0, 0)], 0.5, "the child kept serving");
+    drop(child);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A child writing an endless reply line is cut off at the cap (memory stays bounded), the
 /// call fails saying so, and the child is killed.
 #[test]
