@@ -364,3 +364,27 @@ fn dynamics_kinetic_energy() {
 fn dynamics_gravity_is_potential_gradient() {
     assert_fails_with_child_weight("dynamics_gravity_is_potential_gradient", "g(q) (must equal ∂U/∂q by central differences)");
 }
+
+/// **Outside the contract: `forward_dynamics_ab` applies `rigid_body_forces` with the sign
+/// opposite to `generalized_newton_euler`'s** (docs/adapters/multibody_dynamics.md, "Note").
+/// One revolute body about `z` (`I_zz = 1`, no gravity) with the moment 2 about `z` as its
+/// `rigid_body_forces`: inverse dynamics at rest gives `τ = 2`, and forward dynamics with that
+/// `τ` should give `q̈ = 0`, but gives `q̈ = 4` (the moment counted once each way).
+#[test]
+fn forward_dynamics_ab_takes_rigid_body_forces_with_the_opposite_sign() {
+    use multibody_dynamics::multibody::{Axis, Environment, JointType, LinkProperties, MultiBody, MultiBodyConfig, Topology};
+    use nalgebra::{Isometry3, Matrix3, SMatrix, SVector, Vector3, Vector6};
+    let cfg = MultiBodyConfig::<1, 1> {
+        topology: Topology { offset_matrices: vec![Isometry3::identity()], joint_types: vec![JointType::Revolute(Axis::Z)], parent: vec![0] },
+        link_props: Some(vec![LinkProperties { mass: Some(1.0), r_com: Some(Vector3::zeros()), inertia3: Some(Matrix3::identity()), ..LinkProperties::default() }]),
+        env: Environment { gravity: Vector3::zeros(), ..Environment::default() },
+    };
+    let body = MultiBody::from_config(cfg).expect("a valid one-body model");
+    let conf = body.try_minimal_to_homogeneous_configuration(&Vec::<Isometry3<f64>>::new(), &SVector::<f64, 1>::zeros()).expect("q = 0");
+    let zero = SVector::<f64, 1>::zeros();
+    let moment = SMatrix::<f64, 6, 1>::from_column_slice(&[0.0, 0.0, 0.0, 0.0, 0.0, 2.0]);
+    let tau = body.generalized_newton_euler(&conf, &zero, &zero, &zero, |_: &[Vector6<f64>], _: &[Vector6<f64>]| moment, &zero);
+    assert!((tau[0] - 2.0).abs() < TOL, "{CHANGED}: τ = {}", tau[0]);
+    let ddq = body.forward_dynamics_ab(&conf, &zero, |_: &[Isometry3<f64>], _: &[Vector6<f64>]| moment, &[Vector6::zeros()], &tau, &Vector3::zeros(), &Vector3::zeros());
+    assert!((ddq[0] - 4.0).abs() < TOL, "{CHANGED}: forward_dynamics_ab(τ = 2) gives q̈ = {} (0 would be consistent)", ddq[0]);
+}
