@@ -7,7 +7,7 @@ use properties::theorems::{clearance, falsify, redundancy};
 
 const CASES: u32 = 256;
 
-fn assert_rejected(theorem: &str, mutant: RedundancyMutant, found: Result<Option<String>, String>) {
+fn assert_rejected(theorem: &str, mutant: impl std::fmt::Debug, found: Result<Option<String>, String>) {
     match found {
         Ok(Some(counterexample)) => eprintln!("{theorem} rejects {mutant:?}:\n{counterexample}\n"),
         Ok(None) => panic!("{theorem} accepted the wrong implementation {mutant:?} on {CASES} cases"),
@@ -155,19 +155,17 @@ impl properties::contract::Redundancy for SpatialClearanceMutant {
 #[test]
 fn brute_force_clearance_of_spatial_chains_rejects_straight_segments() {
     let m = SpatialClearanceMutant::StraightSegments;
-    match falsify(spatial_clearance_case(), CASES, |c| clearance::clearance_is_brute_force_minimum(&m, c)) {
-        Ok(Some(counterexample)) => eprintln!("rejects {m:?}:\n{counterexample}"),
-        other => panic!("clearance_is_brute_force_minimum did not reject {m:?}: {other:?}"),
-    }
+    assert_rejected("clearance_is_brute_force_minimum", m, falsify(spatial_clearance_case(), CASES, |c| clearance::clearance_is_brute_force_minimum(&m, c)));
 }
 
 #[test]
 fn finite_differences_on_spatial_chains_reject_a_revolute_only_jacobian() {
     let m = SpatialClearanceMutant::AllJointsRevolute;
-    match falsify(spatial_clearance_case(), CASES, |c| clearance::clearance_gradient_matches_finite_differences(&m, c)) {
-        Ok(Some(counterexample)) => eprintln!("rejects {m:?}:\n{counterexample}"),
-        other => panic!("clearance_gradient_matches_finite_differences did not reject {m:?}: {other:?}"),
-    }
+    assert_rejected(
+        "clearance_gradient_matches_finite_differences",
+        m,
+        falsify(spatial_clearance_case(), CASES, |c| clearance::clearance_gradient_matches_finite_differences(&m, c)),
+    );
 }
 
 #[test]
