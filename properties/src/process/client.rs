@@ -127,7 +127,8 @@ mod interrupt {
         }
     }
 
-    pub(super) fn register(pid: u32) {
+    /// Installs the handler (once).
+    pub(super) fn install() {
         INSTALL.call_once(|| {
             for signal in SIGNALS {
                 // SAFETY: `on_signal` is an `extern "C" fn(c_int)` that only makes
@@ -140,6 +141,10 @@ mod interrupt {
                 }
             }
         });
+    }
+
+    /// Tracks the process group `pid` until [`unregister`].
+    pub(super) fn register(pid: u32) {
         let Ok(pid) = i32::try_from(pid) else { return };
         for slot in &GROUPS {
             if slot.compare_exchange(0, pid, Ordering::SeqCst, Ordering::SeqCst).is_ok() {
@@ -212,6 +217,8 @@ impl ProcessSubmission {
     }
 
     fn start(&self) -> Result<Running, String> {
+        #[cfg(unix)]
+        interrupt::install();
         let mut command = Command::new("sh");
         #[cfg(unix)]
         std::os::unix::process::CommandExt::process_group(&mut command, 0);
