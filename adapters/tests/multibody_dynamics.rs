@@ -293,16 +293,16 @@ fn assert_passes(name: &str) {
 }
 
 /// The documented failure: the claim, and with the default seed the shrunk counterexample
-/// (P joint with θ = 1°, R joint, body 2's COM at (0, −0.01, 0), g = (0, 0.1, 0), q = 0) and
-/// its numbers (τ₂ = 0 instead of −8.726·10⁻⁶).
+/// (P joint with θ = −1°, R joint, body 2's COM at (0, −0.01, 0), g = (0, 0.1, 0), q = 0)
+/// and its numbers (τ₂ = 0 instead of 8.726·10⁻⁶).
 fn assert_fails_with_child_weight(name: &str, claim: &str) {
     let v = run(name);
     let Verdict::Failed { message, counterexample, .. } = &v else { panic!("{CHANGED}: {name} was documented as Failed, got {v:?}") };
     assert!(message.contains(claim), "{CHANGED}: {name}: {message}");
-    if Settings::default().seed == DEFAULT_SEED {
-        assert!(message.contains("entry (1, 0) is 0.000000000, expected -0.000008726"), "{CHANGED}: {name}: {message}");
+    if Settings::default().seed.value == DEFAULT_SEED {
+        assert!(message.contains("entry (1, 0) is 0.000000000, expected 0.000008726"), "{CHANGED}: {name}: {message}");
         let case = counterexample.as_deref().unwrap_or("");
-        for piece in ["joint: Prismatic", "theta: 0.017453292519943295", "joint: Revolute", "-0.01,", "0.1,"] {
+        for piece in ["joint: Prismatic", "theta: -0.017453292519943295", "joint: Revolute", "-0.01,", "0.1,"] {
             assert!(case.contains(piece), "{CHANGED}: {name}: counterexample lacks {piece:?}:\n{case}");
         }
     }

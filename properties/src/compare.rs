@@ -9,7 +9,7 @@
 //! whose implementations use single precision somewhere.
 
 use faer::{Col, Mat, MatRef};
-use proptest::test_runner::TestCaseError;
+use crate::outcome::CaseError;
 
 /// Relative and absolute tolerance.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -18,10 +18,12 @@ pub struct Tol {
     pub abs: f64,
 }
 
-/// The factor `MIDTERM_TOLERANCE` (default 1) applied to every tolerance.
+/// The factor `MIDTERM_TOLERANCE` (default 1) applied to every tolerance. An invalid value
+/// is refused by [`crate::grade::Settings::from_env`] before any check runs; reached here
+/// (a test of the repository), it panics with the same message.
 pub fn tolerance_factor() -> f64 {
     static FACTOR: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
-    *FACTOR.get_or_init(|| std::env::var("MIDTERM_TOLERANCE").ok().and_then(|v| v.trim().parse::<f64>().ok()).filter(|x| *x > 0.0 && x.is_finite()).unwrap_or(1.0))
+    *FACTOR.get_or_init(|| crate::config::tolerance_factor().unwrap_or_else(|e| panic!("{e}")))
 }
 
 impl Tol {
@@ -64,9 +66,9 @@ fn fmt_mat(m: MatRef<'_, f64>) -> String {
 
 /// Compares two matrices; on mismatch the message names the first differing entry and
 /// shows both matrices.
-pub fn mat_close(what: &str, got: MatRef<'_, f64>, expected: MatRef<'_, f64>, tol: Tol) -> Result<(), TestCaseError> {
+pub fn mat_close(what: &str, got: MatRef<'_, f64>, expected: MatRef<'_, f64>, tol: Tol) -> Result<(), CaseError> {
     if got.nrows() != expected.nrows() || got.ncols() != expected.ncols() {
-        return Err(TestCaseError::fail(format!(
+        return Err(CaseError::Fails(format!(
             "{what}: wrong shape: got {}×{}, expected {}×{}",
             got.nrows(),
             got.ncols(),
@@ -78,7 +80,7 @@ pub fn mat_close(what: &str, got: MatRef<'_, f64>, expected: MatRef<'_, f64>, to
         for i in 0..got.nrows() {
             let (g, e) = (got[(i, j)], expected[(i, j)]);
             if !tol.matches(g, e) {
-                return Err(TestCaseError::fail(format!(
+                return Err(CaseError::Fails(format!(
                     "{what}: entry ({i}, {j}) is {g:.9}, expected {e:.9} (difference {:.3e}, tolerance {:.1e} + {:.1e}·|expected|)\n got:\n{}\n expected:\n{}",
                     g - e,
                     tol.abs,
@@ -93,7 +95,7 @@ pub fn mat_close(what: &str, got: MatRef<'_, f64>, expected: MatRef<'_, f64>, to
 }
 
 /// Compares two vectors (as n×1 matrices).
-pub fn col_close(what: &str, got: &Col<f64>, expected: &Col<f64>, tol: Tol) -> Result<(), TestCaseError> {
+pub fn col_close(what: &str, got: &Col<f64>, expected: &Col<f64>, tol: Tol) -> Result<(), CaseError> {
     mat_close(what, got.as_mat(), expected.as_mat(), tol)
 }
 
@@ -103,10 +105,10 @@ pub fn as_mat(c: &Col<f64>) -> Mat<f64> {
 }
 
 /// Fails unless `cond`, with the message.
-pub fn ensure(cond: bool, msg: impl FnOnce() -> String) -> Result<(), TestCaseError> {
+pub fn ensure(cond: bool, msg: impl FnOnce() -> String) -> Result<(), CaseError> {
     if cond {
         Ok(())
     } else {
-        Err(TestCaseError::fail(msg()))
+        Err(CaseError::Fails(msg()))
     }
 }

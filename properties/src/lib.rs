@@ -9,7 +9,9 @@
 pub mod compare;
 pub mod config;
 pub mod contract;
+pub mod error;
 pub mod grade;
+pub mod outcome;
 pub mod process;
 pub mod strategies;
 pub mod submissions;
@@ -19,57 +21,110 @@ pub mod variants;
 pub use faer;
 pub use oracle;
 
-/// Expands into one `#[test]` per grading check, named after the check, that runs it
-/// against the submission and fails with the check's claim, the shrunk counterexample,
-/// what differs and the seed:
+/// Expands into one `#[test]` per grading check of the selected contracts, named after the
+/// check, that runs it against the submission and fails with the check's claim, the shrunk
+/// counterexample, what differs and the seed:
 ///
 /// ```text
 /// properties::grade!(MySubmission);                                  // every check
 /// properties::grade!(MySubmission, only: [Redundancy, EnergyDecrease]); // some contracts
 /// ```
 ///
-/// The submission expression is evaluated once per test; its type must implement every
-/// contract trait (empty `impl`s mean "not implemented") and be `Send + Sync + 'static`.
+/// The submission's type implements the selected contract traits only (wrapped in a
+/// [`contract::selection::Selection`], which answers "not implemented" for the others) and
+/// is `Send + Sync + 'static`; the expression is evaluated once per test. The checks of
+/// contracts not selected generate no test at all. A name that is not a contract is a
+/// compile error that lists the contracts. Use it once per test file.
 #[macro_export]
 macro_rules! grade {
     ($submission:expr) => {
         $crate::grade!($submission, only: [Redundancy, Dynamics, Ex2Model, EnergyDecrease]);
     };
     ($submission:expr, only: [$($contract:ident),* $(,)?]) => {
-        $crate::__grade_tests!(($submission; stringify!($($contract),*));
-            kinematics_matches_oracle, jacobian_is_derivative_of_position, pseudoinverse_penrose, pseudoinverse_of_rank_deficient_product, pg_realises_primary_task,
-            pg_secondary_term_in_null_space, pg_matches_oracle, tp_equals_pg_when_realisable,
-            tp_realises_both_tasks_and_is_shorter, tp_second_task_least_squares,
-            tp_bounded_for_rank_deficient_second_task, tp_matches_oracle, clearance_is_brute_force_minimum,
-            clearance_gradient_matches_finite_differences, clearance_matches_oracle, ex2_model_matches_oracle,
-            ex2_factorization_is_christoffel, ex2_regressor_is_valid_and_minimal, ex2_desired_torque,
-            ex2_equilibria_are_complete, ex2_balancing_cancels_gravity, ex2_tip_acceleration,
+        $crate::__grade_select!(($submission) [$($contract)*] [Unselected Unselected Unselected Unselected] $($contract)*);
+    };
+}
+
+/// Reads the `only:` list into one marker per contract (in the order Redundancy,
+/// Dynamics, Ex2Model, EnergyDecrease), then emits the submission and the tests.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __grade_select {
+    (($submission:expr) [$($contract:ident)*] [$r:ident $d:ident $x:ident $e:ident]) => {
+        fn __midterm_graded_submission() -> $crate::grade::Shared {
+            use $crate::contract::selection::{Selected, Selection, Unselected};
+            ::std::sync::Arc::new(Selection::<_, $r, $d, $x, $e>::new($submission))
+        }
+        $($crate::__grade_tests!($contract);)*
+    };
+    (($submission:expr) $all:tt [$r:ident $d:ident $x:ident $e:ident] Redundancy $($rest:ident)*) => {
+        $crate::__grade_select!(($submission) $all [Selected $d $x $e] $($rest)*);
+    };
+    (($submission:expr) $all:tt [$r:ident $d:ident $x:ident $e:ident] Dynamics $($rest:ident)*) => {
+        $crate::__grade_select!(($submission) $all [$r Selected $x $e] $($rest)*);
+    };
+    (($submission:expr) $all:tt [$r:ident $d:ident $x:ident $e:ident] Ex2Model $($rest:ident)*) => {
+        $crate::__grade_select!(($submission) $all [$r $d Selected $e] $($rest)*);
+    };
+    (($submission:expr) $all:tt [$r:ident $d:ident $x:ident $e:ident] EnergyDecrease $($rest:ident)*) => {
+        $crate::__grade_select!(($submission) $all [$r $d $x Selected] $($rest)*);
+    };
+    (($submission:expr) $all:tt $slots:tt $unknown:ident $($rest:ident)*) => {
+        ::core::compile_error!(::core::concat!(
+            "grade!: there is no contract named `", ::core::stringify!($unknown),
+            "`; the contracts are Redundancy, Dynamics, Ex2Model and EnergyDecrease"
+        ));
+    };
+}
+
+/// The tests of one contract's checks. The lists are checked against the registry by a
+/// generated test per contract, so a check added to the harness cannot go ungraded.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __grade_tests {
+    (Redundancy) => {
+        $crate::__grade_check_tests!("Redundancy", every_redundancy_check_has_a_test;
+            kinematics_matches_oracle, jacobian_is_derivative_of_position, pseudoinverse_penrose, pseudoinverse_of_rank_deficient_product,
+            pg_realises_primary_task, pg_secondary_term_in_null_space, pg_matches_oracle, tp_equals_pg_when_realisable,
+            tp_realises_both_tasks_and_is_shorter, tp_second_task_least_squares, tp_bounded_for_rank_deficient_second_task,
+            tp_matches_oracle, clearance_is_brute_force_minimum, clearance_gradient_matches_finite_differences,
+            clearance_matches_oracle, ex1_exam_answers);
+    };
+    (Ex2Model) => {
+        $crate::__grade_check_tests!("Ex2Model", every_ex2model_check_has_a_test;
+            ex2_model_matches_oracle, ex2_factorization_is_christoffel, ex2_regressor_is_valid_and_minimal, ex2_desired_torque,
+            ex2_equilibria_are_complete, ex2_balancing_cancels_gravity, ex2_tip_acceleration);
+    };
+    (Dynamics) => {
+        $crate::__grade_check_tests!("Dynamics", every_dynamics_check_has_a_test;
             dynamics_inertia_matrix_spd, dynamics_s_reproduces_c, dynamics_mdot_minus_2s_skew, dynamics_s_is_christoffel,
             dynamics_ne_equals_model, dynamics_ne0_at_rest_is_zero, dynamics_static_wrench, dynamics_wrench_in_motion,
-            dynamics_gravity_is_potential_gradient, dynamics_kinetic_energy, dynamics_energy_balance,
-            dynamics_energy_conserved, dynamics_ne_matches_oracle, dynamics_m_matches_oracle, dynamics_g_matches_oracle,
-            dynamics_j_matches_oracle, ex4_bang_bang, ex4_half_gravity, ex4_energy_decreases_from_rest,
-            ex1_exam_answers, ex3_exam_answers, ex4_exam_answers
-        );
+            dynamics_gravity_is_potential_gradient, dynamics_kinetic_energy, dynamics_energy_balance, dynamics_energy_conserved,
+            dynamics_ne_matches_oracle, dynamics_m_matches_oracle, dynamics_g_matches_oracle, dynamics_j_matches_oracle,
+            ex3_exam_answers);
     };
+    (EnergyDecrease) => {
+        $crate::__grade_check_tests!("EnergyDecrease", every_energydecrease_check_has_a_test;
+            ex4_bang_bang, ex4_half_gravity, ex4_energy_decreases_from_rest, ex4_exam_answers);
+    };
+    // Unknown names are reported by `__grade_select`.
+    ($unknown:ident) => {};
 }
 
 #[doc(hidden)]
 #[macro_export]
-macro_rules! __grade_tests {
-    (($submission:expr; $contracts:expr); $($name:ident),* $(,)?) => {
+macro_rules! __grade_check_tests {
+    ($contract:literal, $cover:ident; $($name:ident),* $(,)?) => {
         $(
             #[test]
             fn $name() {
-                $crate::grade::run::run_as_test(stringify!($name), $contracts, ::std::sync::Arc::new($submission));
+                $crate::grade::run::run_as_test(stringify!($name), __midterm_graded_submission());
             }
         )*
 
-        /// The generated tests cover the whole registry (a check added to the harness
-        /// without a test here would silently go ungraded).
         #[test]
-        fn every_check_has_a_test() {
-            $crate::grade::run::assert_names_cover_registry(&[$(stringify!($name)),*]);
+        fn $cover() {
+            $crate::grade::run::assert_names_cover_contract($contract, &[$(stringify!($name)),*]);
         }
     };
 }

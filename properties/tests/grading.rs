@@ -12,14 +12,14 @@ fn points() -> Points {
 fn the_oracle_scores_100_percent() {
     oracle::init();
     let sub: Shared = Arc::new(Oracle);
-    let report = grade(&sub, &Settings::default(), &points(), |_, _, _| {});
+    let report = grade(&sub, &Settings::default(), &points(), |_| {});
     assert_eq!(report.score(), report.max_score(), "{}", report.to_table());
     eprintln!("{}", report.to_table());
 }
 
 #[test]
 fn points_file_rejects_unknown_checks() {
-    let err = Points::parse("test", "[checks.no_such_check]\npoints = 1\n").unwrap_err();
+    let err = Points::parse("test", "[checks.no_such_check]\npoints = 1\n").unwrap_err().to_string();
     assert!(err.contains("no_such_check"), "{err}");
     assert!(Points::parse("test", "[checks.pg_matches_oracle]\npoints = -1\n").is_err());
 }
@@ -32,7 +32,7 @@ fn an_empty_submission_is_not_implemented_everywhere() {
     impl properties::contract::Ex2Model for Empty {}
     impl properties::contract::EnergyDecrease for Empty {}
     let sub: Shared = Arc::new(Empty);
-    let report = grade(&sub, &Settings::default(), &points(), |_, _, _| {});
+    let report = grade(&sub, &Settings::default(), &points(), |_| {});
     assert_eq!(report.score(), 0.0);
     for r in &report.results {
         assert_eq!(r.status, Status::NotImplemented, "{}: {}", r.name, r.message);
@@ -44,14 +44,14 @@ fn an_empty_submission_is_not_implemented_everywhere() {
 #[test]
 #[should_panic(expected = "claim: the official numbers of Exercise 1")]
 fn generated_test_fails_with_the_explanation() {
-    properties::grade::run::run_as_test("ex1_exam_answers", "Redundancy", Arc::new(properties::submissions::student::TypicalStudent));
+    properties::grade::run::run_as_test("ex1_exam_answers", Arc::new(properties::submissions::student::TypicalStudent));
 }
 
 #[test]
 fn the_typical_student_gets_partial_credit_with_messages() {
     oracle::init();
     let sub: Shared = Arc::new(properties::submissions::student::TypicalStudent);
-    let report = grade(&sub, &Settings::default(), &points(), |_, _, _| {});
+    let report = grade(&sub, &Settings::default(), &points(), |_| {});
     let status = |name: &str| report.results.iter().find(|r| r.name == name).unwrap().status;
     assert_eq!(status("pg_realises_primary_task"), Status::Passed);
     assert_eq!(status("ex2_model_matches_oracle"), Status::Failed, "the text's g₁ typo");
@@ -61,4 +61,167 @@ fn the_typical_student_gets_partial_credit_with_messages() {
     let json = report.to_gradescope();
     assert_eq!(json["tests"].as_array().unwrap().len(), report.results.len());
     assert!(json["tests"].as_array().unwrap().iter().any(|t| t["visibility"] == "hidden"));
+}
+
+#[path = "common/schema.rs"]
+mod schema;
+
+use properties::grade::{run_check, Check, Kind, Verdict};
+use proptest::strategy::Strategy;
+
+fn midterm(args: &[&str], env: &[(&str, &str)]) -> std::process::Output {
+    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_midterm"));
+    command.args(args).env_remove("MIDTERM_SEED").env_remove("MIDTERM_CASE_SCALE").env_remove("MIDTERM_TOLERANCE");
+    for (k, v) in env {
+        command.env(k, v);
+    }
+    command.output().expect("midterm runs")
+}
+
+/// The export is Gradescope's documented `results.json` (validated against
+/// `fixtures/gradescope-results.schema.json`, which allows exactly the documented fields),
+/// with the top-level `execution_time` and `stdout_visibility`, a `status` per test, and a
+/// "not implemented" check told apart from a wrong one where the student reads it.
+#[test]
+fn the_gradescope_export_follows_the_documented_format() {
+    oracle::init();
+    let sub: Shared = Arc::new(properties::submissions::student::TypicalStudent);
+    let report = grade(&sub, &Settings::default(), &points(), |_| {});
+    let json = report.to_gradescope();
+    let errors = schema::Schema::load("gradescope-results.schema.json").errors("results", &json);
+    assert!(errors.is_empty(), "the export is outside Gradescope's format: {errors:?}");
+    assert!(json["execution_time"].is_number() && json["stdout_visibility"] == "hidden", "{json:#}");
+    assert!(json["output"].as_str().unwrap().contains(&report.seed.value.to_string()), "the seed is in the report");
+    let tests = json["tests"].as_array().unwrap();
+    assert!(tests.iter().all(|t| t["status"] == "passed" || t["status"] == "failed"));
+    let test = |name: &str| tests.iter().find(|t| t["name"] == name).unwrap();
+    let missing = test("dynamics_ne_matches_oracle");
+    assert!(missing["output"].as_str().unwrap().starts_with("NOT IMPLEMENTED") && missing["tags"][0] == "not implemented", "{missing:#}");
+    let wrong = test("ex4_half_gravity");
+    assert!(wrong["output"].as_str().unwrap().starts_with("FAILED") && wrong["tags"][0] == "failed", "{wrong:#}");
+}
+
+/// The schema itself rejects what the old export wrote: a top-level `max_score` (not a
+/// documented field) and a `null` score (a total that overflowed).
+#[test]
+fn the_gradescope_schema_rejects_undocumented_fields_and_null_scores() {
+    let schema = schema::Schema::load("gradescope-results.schema.json");
+    assert!(!schema.errors("results", &serde_json::json!({"score": 1.0, "max_score": 2.0, "tests": []})).is_empty());
+    assert!(!schema.errors("results", &serde_json::json!({"score": null, "tests": []})).is_empty());
+    assert!(schema.errors("results", &serde_json::json!({"score": 1.0, "tests": [{"name": "a", "score": 1.0, "status": "passed"}]})).is_empty());
+}
+
+/// Points whose total is not a finite number are refused when the file is read (Gradescope
+/// would show a `null` score).
+#[test]
+fn a_points_total_that_overflows_is_refused() {
+    let err = Points::parse("test", "[checks.pg_matches_oracle]\npoints = 1e308\n[checks.tp_matches_oracle]\npoints = 1e308\n").unwrap_err().to_string();
+    assert!(err.contains("finite"), "{err}");
+    assert!(Points::parse("test", "[checks.pg_matches_oracle]\npoints = inf\n").is_err());
+    assert!(Points::parse("test", "[checks.pg_matches_oracle]\npoints = 1e300\n").is_ok());
+}
+
+/// A student id as `MIDTERM_SEED` is hashed (FNV-1a 64), not replaced by the default seed;
+/// `--seed-from` gives the same seed; the seed and where it came from are in the report.
+#[test]
+fn a_student_id_seed_is_hashed_and_printed() {
+    let by_env = midterm(&["grade", "--submission", "oracle"], &[("MIDTERM_SEED", "s123"), ("MIDTERM_CASE_SCALE", "0.05")]);
+    let by_flag = midterm(&["grade", "--submission", "oracle", "--seed-from", "s123"], &[("MIDTERM_CASE_SCALE", "0.05")]);
+    for out in [&by_env, &by_flag] {
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(text.contains("seed 7700113128139256054 (from \"s123\")"), "{text}");
+    }
+    let other = midterm(&["grade", "--submission", "oracle", "--seed-from", "s124"], &[("MIDTERM_CASE_SCALE", "0.05")]);
+    assert!(!String::from_utf8_lossy(&other.stdout).contains("7700113128139256054"), "another student, another seed");
+}
+
+/// A case scale that does not parse or is out of range stops the run with the accepted
+/// range, instead of grading with scale 1 (or for ever).
+#[test]
+fn an_invalid_case_scale_is_an_error_with_the_range() {
+    for bad in ["abc", "0", "-1", "inf", "1e6"] {
+        let out = midterm(&["grade", "--submission", "oracle"], &[("MIDTERM_CASE_SCALE", bad)]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{bad}: {err}");
+        assert!(err.contains("MIDTERM_CASE_SCALE") && err.contains("from 0.01 to 100"), "{bad}: {err}");
+    }
+    let out = midterm(&["grade", "--submission", "oracle"], &[("MIDTERM_TOLERANCE", "-3")]);
+    assert!(out.status.code() == Some(2) && String::from_utf8_lossy(&out.stderr).contains("MIDTERM_TOLERANCE"));
+}
+
+/// `--results` and `--figures` that cannot be written are refused before grading.
+#[test]
+fn unwritable_output_paths_are_refused_before_grading() {
+    let start = std::time::Instant::now();
+    let out = midterm(&["grade", "--submission", "independent", "--results", "/proc/no-such-dir/results.json"], &[]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/proc/no-such-dir/results.json"));
+    let out = midterm(&["grade", "--submission", "independent", "--figures", "/proc/no-such-dir"], &[]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(start.elapsed() < std::time::Duration::from_secs(5), "refused at once, not after grading");
+}
+
+/// When the log is not a terminal, each finished check prints one progress line on stderr.
+#[test]
+fn a_log_gets_one_progress_line_per_check() {
+    let out = midterm(&["grade", "--submission", "oracle"], &[("MIDTERM_CASE_SCALE", "0.05")]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    let total = properties::grade::registry().len();
+    assert_eq!(err.lines().filter(|l| l.starts_with('[') && l.contains(&format!("/{total}]"))).count(), total, "{err}");
+    assert!(err.contains(&format!("[1/{total}] kinematics_matches_oracle passed")), "{err}");
+}
+
+/// A check whose cases take longer than the base budget at scale 1 × 4 still passes at
+/// case scale 4: the budget follows the number of cases.
+#[test]
+fn the_time_budget_follows_the_case_scale() {
+    let slow = Check {
+        name: "slow",
+        topic: "test",
+        contract: "Redundancy",
+        claim: "each case takes 20 ms",
+        kind: Kind::SelfConsistency,
+        default_points: 1.0,
+        run: |_, settings| properties::grade::run::property(settings, 10, 0..10u8, |_| Ok(std::thread::sleep(std::time::Duration::from_millis(20))), |_| true, |_| None),
+    };
+    let sub: Shared = Arc::new(Oracle);
+    let base = Settings { time_budget: std::time::Duration::from_millis(300), ..Settings::default() };
+    assert_eq!(run_check(&slow, &sub, &base).0, Verdict::Passed, "10 cases take 0.2 s");
+    let scaled = Settings { case_scale: 4.0, ..base };
+    assert_eq!(scaled.check_budget(), std::time::Duration::from_millis(1200));
+    assert_eq!(run_check(&slow, &sub, &scaled).0, Verdict::Passed, "40 cases take 0.8 s, within 4 × 0.3 s");
+}
+
+/// Shrinking accepts only simpler cases on which the oracle satisfies the claim (here:
+/// `x ≠ 0`), so the minimal case shows the submission's own mistake (`x ≥ 10`), not a
+/// degenerate case where the claim's hypotheses fail.
+#[test]
+fn shrinking_stays_inside_the_hypotheses() {
+    let settings = Settings::default();
+    let wrong = |x: &u32| if *x >= 10 || *x == 0 { Err(properties::outcome::CaseError::Fails(format!("fails at {x}"))) } else { Ok(()) };
+    let verdict = properties::grade::run::property(&settings, 64, (0..1000u32).prop_filter("x ≠ 0", |x| *x != 0), wrong, |x| *x != 0, |_| None);
+    match verdict {
+        Verdict::Failed { message, counterexample, .. } => assert!(message == "fails at 10" && counterexample.as_deref() == Some("10"), "{message}: {counterexample:?}"),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Grading stops when asked (an interrupt): the checks done keep their results, the rest
+/// are errored "not run", and the report says it is incomplete.
+#[test]
+fn an_interrupted_run_reports_the_checks_done_and_is_marked_incomplete() {
+    static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    let sub: Shared = Arc::new(Oracle);
+    let settings = Settings { stop: Some(&STOP), case_scale: 0.05, ..Settings::default() };
+    let report = grade(&sub, &settings, &points(), |p| {
+        if let properties::grade::Progress::Finished { index: 2, .. } = p {
+            STOP.store(true, std::sync::atomic::Ordering::SeqCst);
+        }
+    });
+    assert_eq!(report.results.len(), properties::grade::registry().len());
+    assert!(report.results[..3].iter().all(|r| r.status == Status::Passed));
+    assert!(report.results[3..].iter().all(|r| r.status == Status::Errored && r.message.contains("interrupted")));
+    assert!(report.incomplete.is_some() && report.to_table().contains("INCOMPLETE"), "{}", report.to_table());
+    assert_eq!(report.to_gradescope()["extra_data"]["complete"], false);
 }

@@ -431,7 +431,7 @@ fn dynamics_and_spatial_clearance_match_the_oracle_on_random_chains() {
             close("H, P_m", &[mine.clearance, mine.closest_point[0], mine.closest_point[1], mine.closest_point[2]], &[theirs.clearance, theirs.closest_point[0], theirs.closest_point[1], theirs.closest_point[2]])?;
             close("∇H", &cv(&mine.gradient), &cv(&theirs.gradient))?;
         }
-        Ok(())
+        Ok::<(), properties::outcome::CaseError>(())
     });
     no_counterexample("independent = oracle on random spatial robots", found);
 }

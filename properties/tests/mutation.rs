@@ -36,7 +36,7 @@ fn never_flagged(name: &str, sub: Shared) {
                     (1..=20u64)
                         .filter(|seed| seed % 2 == w)
                         .filter_map(|seed| {
-                            let settings = Settings { seed, ..Settings::default() };
+                            let settings = Settings { seed: properties::config::Seed::number(seed), ..Settings::default() };
                             first_failure(&sub, &settings).map(|(check, why)| format!("seed {seed}: {check}:\n{why}"))
                         })
                         .collect::<Vec<_>>()

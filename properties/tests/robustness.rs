@@ -50,7 +50,7 @@ fn faults_fail_their_own_checks_and_the_report_is_complete() {
     oracle::init();
     let sub: Shared = Arc::new(Broken);
     let settings = Settings { time_budget: Duration::from_secs(2), ..Settings::default() };
-    let report = grade(&sub, &settings, &Points::default(), |_, _, _| {});
+    let report = grade(&sub, &settings, &Points::default(), |_| {});
     assert_eq!(report.results.len(), properties::grade::registry().len(), "the report covers every check");
     let get = |name: &str| report.results.iter().find(|r| r.name == name).unwrap();
 

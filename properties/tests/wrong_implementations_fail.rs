@@ -194,7 +194,7 @@ fn assert_dynamics_rejected(theorem: &str, mutant: D, found: Result<Option<Strin
 }
 
 /// A theorem over robot cases, for a mutant.
-type DynamicsTheorem = fn(&D, &RobotCase) -> Result<(), proptest::test_runner::TestCaseError>;
+type DynamicsTheorem = fn(&D, &RobotCase) -> properties::outcome::Outcome;
 
 fn reject_all(theorem: &str, check: DynamicsTheorem, mutants: &[D]) {
     for &m in mutants {

@@ -6,14 +6,16 @@ pub mod dynamics;
 pub mod energy;
 pub mod ex2;
 pub mod redundancy;
+pub mod selection;
 
 pub use dynamics::Dynamics;
 pub use energy::EnergyDecrease;
 pub use ex2::{Ex2Model, Ex2Parameters};
 pub use redundancy::{ClearanceAnswer, Redundancy};
 
-/// Everything a submission can implement. Implement the traits you cover (an empty
-/// `impl Dynamics for Mine {}` means "not implemented" for all of its methods).
+/// Everything a submission can implement. A type graded by [`crate::grade!`] implements
+/// only the traits it is graded on ([`selection::Selection`] supplies the others); an
+/// empty `impl Dynamics for Mine {}` also means "not implemented" for all of its methods.
 pub trait Submission: Redundancy + Dynamics + Ex2Model + EnergyDecrease {}
 
 impl<T: Redundancy + Dynamics + Ex2Model + EnergyDecrease + ?Sized> Submission for T {}
@@ -23,8 +25,13 @@ impl<T: Redundancy + Dynamics + Ex2Model + EnergyDecrease + ?Sized> Submission f
 pub enum Unavailable {
     /// The method is not implemented (the trait's default).
     NotImplemented,
-    /// The submission reported an error of its own.
+    /// The submission reported an error of its own, or its answer is unusable (a wrong
+    /// shape, malformed, a crash on this input): the claim fails on this case.
     Failed(String),
+    /// The submission could not be asked at all: a child process that hangs, cannot
+    /// start or stopped answering, or a check whose time ran out. The check errors (it
+    /// does not fail, and its case is not shrunk).
+    Unanswered(String),
 }
 
 impl std::fmt::Display for Unavailable {
@@ -32,6 +39,7 @@ impl std::fmt::Display for Unavailable {
         match self {
             Unavailable::NotImplemented => write!(f, "not implemented"),
             Unavailable::Failed(why) => write!(f, "the submission reported an error: {why}"),
+            Unavailable::Unanswered(why) => write!(f, "no answer: {why}"),
         }
     }
 }

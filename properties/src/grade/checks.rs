@@ -4,6 +4,7 @@ use super::run::{property, single};
 use super::{Check, Kind};
 use crate::strategies::exam::{ex2_case, ex4_case};
 use crate::strategies::{clearance_case, energy_case, pg_case, redundant_arm, robot_case, tp_case};
+use crate::submissions::Oracle;
 use crate::theorems::{clearance, dynamics, energy, ex2, kinematics, redundancy};
 
 const EX1: &str = "Exercise 1: redundancy";
@@ -21,7 +22,7 @@ macro_rules! check {
             claim: $claim,
             kind: $kind,
             default_points: $points,
-            run: |s, settings| property(settings, $cases, $strategy, |c| $theorem(s, c), |c| super::run::Figure::figure(c, s)),
+            run: |s, settings| property(settings, $cases, $strategy, |c| $theorem(s, c), |c| $theorem(&Oracle, c).is_ok(), |c| super::run::Figure::figure(c, s)),
         }
     };
 }
@@ -77,6 +78,6 @@ pub fn registry() -> Vec<Check> {
     ]
 }
 
-fn penrose_j1<S: crate::contract::Redundancy + ?Sized>(s: &S, c: &crate::strategies::TpCase) -> Result<(), proptest::test_runner::TestCaseError> {
+fn penrose_j1<S: crate::contract::Redundancy + ?Sized>(s: &S, c: &crate::strategies::TpCase) -> crate::outcome::Outcome {
     redundancy::pseudoinverse_penrose(s, &c.j1)
 }

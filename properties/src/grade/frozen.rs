@@ -8,9 +8,10 @@ use faer::Col;
 use oracle::chain::Chain;
 use oracle::clearance::Obstacle;
 use oracle::vec3::Vec3;
+use crate::outcome::Outcome;
 use proptest::test_runner::TestCaseError;
 
-fn printed(what: &str, got: &[f64], official: &[f64]) -> Result<(), TestCaseError> {
+fn printed(what: &str, got: &[f64], official: &[f64]) -> Outcome {
     ensure(got.len() == official.len(), || format!("{what}: {} entries, expected {}", got.len(), official.len()))?;
     for (i, (g, o)) in got.iter().zip(official).enumerate() {
         ensure(g.is_finite() && (g - o).abs() <= 0.5e-4 + 1e-12, || format!("{what}[{i}] = {g:.6}, official {o} (to 4 decimals); all: {got:?}"))?;
@@ -26,7 +27,7 @@ fn col(v: &[f64]) -> Col<f64> {
 /// `r = 0.5`, `v_e = (0, 1)`). The submission's inputs that are not the fixture's own data
 /// (`J_e`, `J_m`, the exam's `nablaH`, case B's `v_m`) come from the oracle; its answers are
 /// compared with the official printed output.
-pub fn ex1(s: &(dyn Submission + Send + Sync)) -> Result<(), TestCaseError> {
+pub fn ex1(s: &(dyn Submission + Send + Sync)) -> Outcome {
     let fail = |e: oracle::OracleError| TestCaseError::fail(format!("the oracle failed on the fixture: {e}"));
     let f = oracle::exam::ex1::Ex1Fixture::exam().map_err(fail)?;
     let oracle = oracle::exam::ex1::solve(&f).map_err(fail)?;
@@ -56,7 +57,7 @@ pub fn ex1(s: &(dyn Submission + Send + Sync)) -> Result<(), TestCaseError> {
 
 /// Exercise 3 on `fixtures/ex3.toml` (PUMA 560, lenient): free space gives 0, the wrench
 /// gives `Jᵀ F_e` (the oracle's Jacobian).
-pub fn ex3(s: &(dyn Submission + Send + Sync)) -> Result<(), TestCaseError> {
+pub fn ex3(s: &(dyn Submission + Send + Sync)) -> Outcome {
     let f = oracle::exam::ex3::Ex3Fixture::exam().map_err(|e| TestCaseError::fail(e.to_string()))?;
     let expected = oracle::exam::ex3::solve(&f).map_err(|e| TestCaseError::fail(e.to_string()))?;
     let (robot, _) = f.robot.robot().map_err(|e| TestCaseError::fail(e.to_string()))?;
@@ -69,7 +70,7 @@ pub fn ex3(s: &(dyn Submission + Send + Sync)) -> Result<(), TestCaseError> {
 }
 
 /// Exercise 4 on `fixtures/ex4.toml`.
-pub fn ex4(s: &(dyn Submission + Send + Sync)) -> Result<(), TestCaseError> {
+pub fn ex4(s: &(dyn Submission + Send + Sync)) -> Outcome {
     let f = oracle::exam::ex4::Ex4Fixture::exam().map_err(|e| TestCaseError::fail(e.to_string()))?;
     let expected = oracle::exam::ex4::solve(&f).map_err(|e| TestCaseError::fail(e.to_string()))?;
     let robot = oracle::exam::ex2::robot(&f.parameters).map_err(|e| TestCaseError::fail(e.to_string()))?;
@@ -79,7 +80,7 @@ pub fn ex4(s: &(dyn Submission + Send + Sync)) -> Result<(), TestCaseError> {
     close("τ (at rest)", &rest, &expected.half_gravity)
 }
 
-fn close(what: &str, got: &[f64], expected: &[f64]) -> Result<(), TestCaseError> {
+fn close(what: &str, got: &[f64], expected: &[f64]) -> Outcome {
     ensure(got.len() == expected.len(), || format!("{what}: {} entries, expected {}", got.len(), expected.len()))?;
     let tol = crate::compare::Tol::scaled(1e-8, expected.iter().fold(1.0f64, |m, x| m.max(x.abs())));
     for (i, (g, e)) in got.iter().zip(expected).enumerate() {

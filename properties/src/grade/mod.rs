@@ -9,6 +9,7 @@
 //! [`crate::config::DEFAULT_SEED`]).
 
 pub mod checks;
+pub mod context;
 pub mod figures;
 pub mod frozen;
 pub mod points;
@@ -18,7 +19,7 @@ pub mod run;
 pub use checks::registry;
 pub use points::{Points, Visibility};
 pub use report::{CheckResult, Report, Status};
-pub use run::{grade, run_check, Settings, Shared};
+pub use run::{grade, run_check, Progress, Settings, Shared};
 
 use crate::contract::Submission;
 
@@ -39,13 +40,15 @@ pub enum Verdict {
     Passed,
     /// The claim is false for the submission: the message, the shrunk input and, for a
     /// planar configuration, an SVG drawing of it.
-    /// `calls`: for a submission in another process, the requests and replies of the
-    /// failing case, to replay against it (empty in process).
-    Failed { message: String, counterexample: Option<String>, figure: Option<String>, calls: Vec<crate::process::client::Exchange> },
+    /// `calls`: for a submission that speaks a protocol, the requests and replies of the
+    /// minimal case as they happened, to replay against it (empty in process).
+    Failed { message: String, counterexample: Option<String>, figure: Option<String>, calls: Vec<context::Call> },
     /// A method the check needs is not implemented.
     NotImplemented { message: String },
-    /// The check could not run (panic outside a case, time budget exceeded, …).
-    Errored(String),
+    /// The check could not run to its end: the submission did not answer (a child that
+    /// hangs or cannot start: `calls` is the traffic up to then), the time budget ran out,
+    /// a panic outside a case, an interrupt.
+    Errored { message: String, calls: Vec<context::Call> },
 }
 
 /// A named, documented check.

@@ -10,6 +10,7 @@
 //! A check missing from the file keeps its default points and is visible; a name in the
 //! file that is not a check is an error (a typo would silently change the grading).
 
+use crate::error::HarnessError;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -58,32 +59,40 @@ pub struct Points {
 }
 
 impl Points {
-    /// Parses a points file, rejecting unknown check names and negative points.
-    pub fn parse(what: &str, text: &str) -> Result<Points, String> {
-        let file: File = toml::from_str(text).map_err(|e| format!("cannot read points file {what}: {e}"))?;
-        let names: Vec<&str> = super::registry().iter().map(|c| c.name).collect();
+    /// Parses a points file, rejecting unknown check names, negative or non-finite points
+    /// and a total that overflows.
+    pub fn parse(what: &str, text: &str) -> Result<Points, HarnessError> {
+        let error = |why: String| HarnessError::Points { file: what.to_string(), why };
+        let file: File = toml::from_str(text).map_err(|e| error(e.to_string()))?;
+        let checks = super::registry();
+        let names: Vec<&str> = checks.iter().map(|c| c.name).collect();
         let mut entries = BTreeMap::new();
         for (name, e) in file.checks {
             if !names.contains(&name.as_str()) {
-                return Err(format!("points file {what}: no check is named {name:?} (known checks: {})", names.join(", ")));
+                return Err(error(format!("no check is named {name:?} (known checks: {})", names.join(", "))));
             }
             if let Some(p) = e.points {
                 if !(p >= 0.0 && p.is_finite()) {
-                    return Err(format!("points file {what}: check {name} has invalid points {p}"));
+                    return Err(error(format!("check {name} has invalid points {p} (a finite number ≥ 0)")));
                 }
             }
             entries.insert(name, (e.points, e.visibility));
         }
-        Ok(Points { entries })
+        let points = Points { entries };
+        let total: f64 = checks.iter().map(|c| points.points(c.name, c.default_points)).sum();
+        if !total.is_finite() {
+            return Err(error(format!("the points add up to {total}: the total must be a finite number")));
+        }
+        Ok(points)
     }
 
-    pub fn read(path: &Path) -> Result<Points, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read points file {}: {e}", path.display()))?;
+    pub fn read(path: &Path) -> Result<Points, HarnessError> {
+        let text = std::fs::read_to_string(path).map_err(|e| HarnessError::Points { file: path.display().to_string(), why: e.to_string() })?;
         Points::parse(&path.display().to_string(), &text)
     }
 
     /// `MIDTERM_POINTS` if set, else the repository's `fixtures/points.toml`.
-    pub fn default_file() -> Result<Points, String> {
+    pub fn default_file() -> Result<Points, HarnessError> {
         match std::env::var_os("MIDTERM_POINTS") {
             Some(p) => Points::read(Path::new(&p)),
             None => Points::read(&oracle::exam::fixture::fixtures_dir().join("points.toml")),

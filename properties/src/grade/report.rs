@@ -1,6 +1,8 @@
 //! The grading report: a human table and Gradescope's `results.json`.
 
+use super::context::Call;
 use super::{Check, Kind, Points, Verdict, Visibility};
+use crate::config::Seed;
 use std::time::Duration;
 
 /// Status of one check.
@@ -35,8 +37,8 @@ pub struct CheckResult {
     pub max_points: f64,
     pub message: String,
     pub counterexample: Option<String>,
-    /// For a process submission, the protocol traffic of the failing case.
-    pub calls: Vec<crate::process::client::Exchange>,
+    /// For a submission that speaks a protocol, the traffic of the reported case.
+    pub calls: Vec<Call>,
     /// SVG drawing of the failing planar configuration.
     pub figure: Option<String>,
     pub duration: Duration,
@@ -50,7 +52,7 @@ impl CheckResult {
             Verdict::Passed => (Status::Passed, String::new(), None, None, Vec::new()),
             Verdict::Failed { message, counterexample, figure, calls } => (Status::Failed, message, counterexample, figure, calls),
             Verdict::NotImplemented { message } => (Status::NotImplemented, message, None, None, Vec::new()),
-            Verdict::Errored(message) => (Status::Errored, message, None, None, Vec::new()),
+            Verdict::Errored { message, calls } => (Status::Errored, message, None, None, calls),
         };
         CheckResult {
             name: check.name,
@@ -70,7 +72,7 @@ impl CheckResult {
     }
 
     /// The full explanation of a non-passing check: claim, what differs, minimal input, seed.
-    pub fn explanation(&self, seed: u64) -> String {
+    pub fn explanation(&self, seed: &Seed) -> String {
         let mut s = format!("check `{}` ({}): {}\nclaim: {}\n", self.name, self.topic, self.status.as_str(), self.claim);
         if !self.message.is_empty() {
             s.push_str(&format!("{}\n", self.message));
@@ -85,7 +87,7 @@ impl CheckResult {
                 s.push_str(&format!("→ {}\n← {}\n", clip(&call.request), clip(&call.reply)));
             }
         }
-        s.push_str(&format!("seed: {seed} (rerun with MIDTERM_SEED={seed})"));
+        s.push_str(&format!("seed: {seed} ({})", seed.rerun_hint()));
         s
     }
 }
@@ -93,8 +95,11 @@ impl CheckResult {
 /// All results of a grading run.
 #[derive(Clone, Debug)]
 pub struct Report {
-    pub seed: u64,
+    pub seed: Seed,
     pub results: Vec<CheckResult>,
+    /// Why the run stopped before its end (an interrupt), if it did: the checks not run
+    /// are errored and the report says it is incomplete.
+    pub incomplete: Option<String>,
 }
 
 impl Report {
@@ -130,8 +135,74 @@ impl Report {
             ));
         }
         s.push_str(&format!("{}\n", "-".repeat(width + 42)));
-        s.push_str(&format!(
-            "score {:.1} / {:.1} ({:.0} %): {} passed, {} failed, {} not implemented, {} errored; seed {}\n",
+        s.push_str(&format!("{}; seed {}\n", self.summary(), self.seed));
+        if let Some(why) = &self.incomplete {
+            s.push_str(&format!("INCOMPLETE: {why}; the checks not run score 0\n"));
+        }
+        for r in self.results.iter().filter(|r| r.status != Status::Passed) {
+            s.push_str(&format!("\n{}\n", r.explanation(&self.seed)));
+        }
+        s
+    }
+
+    /// The run's total time: the sum of its checks' times.
+    pub fn execution_time(&self) -> Duration {
+        self.results.iter().map(|r| r.duration).sum()
+    }
+
+    /// Gradescope's `results.json`, as its autograder specification documents it
+    /// (<https://gradescope-autograders.readthedocs.io/en/latest/specs/>): top-level
+    /// `score`, `execution_time` (seconds), `output`, `stdout_visibility` (`hidden`: the
+    /// harness's stdout shows every check, hidden ones included) and `extra_data`; per
+    /// check `name`, `number`, `score`, `max_score`, `status` (`passed` / `failed`),
+    /// `output`, `tags`, `visibility` and `extra_data`. Gradescope knows only two statuses,
+    /// so a check that is not implemented says so on the first line of its output and in
+    /// its tags, where the student sees it, and never reads like a wrong answer.
+    pub fn to_gradescope(&self) -> serde_json::Value {
+        let tests: Vec<serde_json::Value> = self
+            .results
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let output = match r.status {
+                    Status::Passed => format!("passed: {}", r.claim),
+                    Status::NotImplemented => format!("NOT IMPLEMENTED (not a wrong answer): the submission does not implement what this check needs.\n\n{}", r.explanation(&self.seed)),
+                    Status::Failed => format!("FAILED: the claim is false for the submission.\n\n{}", r.explanation(&self.seed)),
+                    Status::Errored => format!("ERRORED: the check could not run to its end.\n\n{}", r.explanation(&self.seed)),
+                };
+                serde_json::json!({
+                    "name": r.name,
+                    "number": (i + 1).to_string(),
+                    "score": r.points,
+                    "max_score": r.max_points,
+                    "status": if r.status == Status::Passed { "passed" } else { "failed" },
+                    "output": output,
+                    "output_format": "text",
+                    "tags": [r.status.as_str(), r.topic],
+                    "visibility": r.visibility.as_str(),
+                    "extra_data": { "status": r.status.as_str(), "kind": format!("{:?}", r.kind), "seconds": r.duration.as_secs_f64() },
+                })
+            })
+            .collect();
+        let mut output = format!("{}; seed {} ({}); {} checks", self.summary(), self.seed, self.seed.rerun_hint(), self.results.len());
+        if let Some(why) = &self.incomplete {
+            output = format!("INCOMPLETE ({why}): the checks not run score 0.\n{output}");
+        }
+        serde_json::json!({
+            "score": self.score(),
+            "execution_time": self.execution_time().as_secs_f64().ceil(),
+            "output": output,
+            "output_format": "text",
+            "stdout_visibility": "hidden",
+            "extra_data": { "max_score": self.max_score(), "seed": self.seed.value, "seed_from": self.seed.from, "complete": self.incomplete.is_none() },
+            "tests": tests,
+        })
+    }
+
+    /// `score s / m (p %): counts by status`.
+    pub fn summary(&self) -> String {
+        format!(
+            "score {:.1} / {:.1} ({:.0} %): {} passed, {} failed, {} not implemented, {} errored",
             self.score(),
             self.max_score(),
             100.0 * self.score() / self.max_score().max(f64::MIN_POSITIVE),
@@ -139,37 +210,6 @@ impl Report {
             self.count(Status::Failed),
             self.count(Status::NotImplemented),
             self.count(Status::Errored),
-            self.seed
-        ));
-        for r in self.results.iter().filter(|r| r.status != Status::Passed) {
-            s.push_str(&format!("\n{}\n", r.explanation(self.seed)));
-        }
-        s
-    }
-
-    /// Gradescope's `results.json` (score, tests with name, score, max_score, status,
-    /// output, visibility).
-    pub fn to_gradescope(&self) -> serde_json::Value {
-        let tests: Vec<serde_json::Value> = self
-            .results
-            .iter()
-            .map(|r| {
-                let output = if r.status == Status::Passed { format!("{}: passed ({})", r.name, r.claim) } else { r.explanation(self.seed) };
-                serde_json::json!({
-                    "name": r.name,
-                    "score": r.points,
-                    "max_score": r.max_points,
-                    "status": if r.status == Status::Passed { "passed" } else { "failed" },
-                    "output": output,
-                    "visibility": r.visibility.as_str(),
-                })
-            })
-            .collect();
-        serde_json::json!({
-            "score": self.score(),
-            "max_score": self.max_score(),
-            "output": format!("seed {}; {} checks", self.seed, self.results.len()),
-            "tests": tests,
-        })
+        )
     }
 }

@@ -1,97 +1,193 @@
-//! Running checks: deterministic proptest runs, "not implemented" detection, time budgets
-//! and panic isolation.
+//! Running checks: deterministic cases, shrinking inside the hypotheses, time budgets that
+//! follow the work, and panic isolation.
+//!
+//! A property check draws its cases from a proptest strategy with the settings' seed and
+//! runs the claim on each ([`property`]). What a case comes to is a value
+//! ([`CaseError`]): a failure is shrunk, "not implemented" and "no answer" end the check at
+//! once (nothing to shrink), a rejected case is replaced by another. Shrinking keeps only
+//! simplifications on which the oracle itself satisfies the claim, so the reported minimal
+//! case is always inside the claim's hypotheses and shows the submission's own mistake.
 
+use super::context::{self, Call};
 use super::{Check, Verdict};
-use crate::config;
+use crate::config::{self, Seed};
 use crate::contract::Submission;
-use proptest::strategy::Strategy;
-use proptest::test_runner::{Config, RngSeed, TestCaseError, TestError, TestRunner};
-use std::cell::Cell;
+use crate::error::HarnessError;
+use crate::outcome::{CaseError, Outcome};
+use proptest::strategy::{Strategy, ValueTree};
+use proptest::test_runner::{Config, RngSeed, TestRunner};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// How checks run.
 #[derive(Clone, Debug)]
 pub struct Settings {
     /// The RNG seed of every property check.
-    pub seed: u64,
-    /// Multiplies each check's default number of cases.
+    pub seed: Seed,
+    /// Multiplies each check's default number of cases (in [`config::CASE_SCALE_RANGE`]).
     pub case_scale: f64,
-    /// Wall-clock budget of one check.
+    /// Wall-clock budget of one check at case scale 1; see [`Settings::check_budget`].
     pub time_budget: Duration,
+    /// Set (by a signal handler, say) to stop grading after the running check.
+    pub stop: Option<&'static AtomicBool>,
+}
+
+impl Settings {
+    /// Seed from `MIDTERM_SEED`, cases scaled by `MIDTERM_CASE_SCALE` (default 1), 20 s per
+    /// check; `MIDTERM_TOLERANCE` is validated too. A value that does not parse or is out
+    /// of range is an error.
+    pub fn from_env() -> Result<Settings, HarnessError> {
+        config::tolerance_factor()?;
+        Ok(Settings { seed: Seed::from_env()?, case_scale: config::case_scale()?, time_budget: Duration::from_secs(20), stop: None })
+    }
+
+    /// The budget of one check: [`Settings::time_budget`] times the case scale when it
+    /// exceeds 1, since the work grows with the number of cases.
+    pub fn check_budget(&self) -> Duration {
+        self.time_budget.mul_f64(self.case_scale.max(1.0))
+    }
+
+    /// A check's number of cases: its default times the scale, at least 1.
+    pub fn cases(&self, default: u32) -> u32 {
+        ((f64::from(default) * self.case_scale).round() as u32).max(1)
+    }
+
+    fn stopped(&self) -> bool {
+        self.stop.is_some_and(|s| s.load(Ordering::SeqCst))
+    }
 }
 
 impl Default for Settings {
-    /// Seed from `MIDTERM_SEED`, cases scaled by `MIDTERM_CASE_SCALE` (default 1), 20 s per
-    /// check.
+    /// [`Settings::from_env`]; panics with its error (a configuration mistake must not
+    /// grade silently with other settings).
     fn default() -> Self {
-        let scale = std::env::var("MIDTERM_CASE_SCALE").ok().and_then(|v| v.parse().ok()).filter(|x: &f64| *x > 0.0).unwrap_or(1.0);
-        Settings { seed: config::seed(), case_scale: scale, time_budget: Duration::from_secs(20) }
+        Settings::from_env().unwrap_or_else(|e| panic!("{e}"))
     }
 }
 
-thread_local! {
-    static NOT_IMPLEMENTED: Cell<bool> = const { Cell::new(false) };
+/// Rejected cases tolerated per check before it errors (its strategy is too narrow).
+const MAX_REJECTS: u32 = 8192;
+/// Simplification steps tried per shrink.
+const MAX_SHRINK_STEPS: u32 = 100_000;
+
+/// The claim on one case, with a panic of the submission as a failure, and the calls it
+/// made to the submission.
+fn attempt<V>(check: &impl Fn(&V) -> Outcome, case: &V) -> (Outcome, Vec<Call>) {
+    context::capture(|| {
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| check(case))).unwrap_or_else(|p| Err(CaseError::Fails(format!("the submission panicked: {}", panic_message(&*p)))))
+    })
 }
 
-/// Records that a contract method answered "not implemented" (called by
-/// [`crate::theorems::answer`]).
-pub fn note_not_implemented() {
-    NOT_IMPLEMENTED.with(|f| f.set(true));
-}
-
-fn take_not_implemented() -> bool {
-    NOT_IMPLEMENTED.with(|f| f.replace(false))
-}
-
-/// Runs `check` on `cases` (scaled) cases of `strategy` with the settings' seed: the
-/// verdict, with the shrunk counterexample on failure.
-pub fn property<St, F, D>(settings: &Settings, cases: u32, strategy: St, check: F, draw: D) -> Verdict
+/// Runs `check` on `cases` (scaled) cases of `strategy` with the settings' seed. A failure
+/// is shrunk within a time limit, accepting only simpler cases that still fail and on
+/// which `admissible` holds (the oracle satisfies the claim there); the verdict carries the
+/// minimal case, its drawing and the calls that case made.
+pub fn property<St, F, A, D>(settings: &Settings, cases: u32, strategy: St, check: F, admissible: A, draw: D) -> Verdict
 where
     St: Strategy,
     St::Value: std::fmt::Debug,
-    F: Fn(&St::Value) -> Result<(), TestCaseError>,
+    F: Fn(&St::Value) -> Outcome,
+    A: Fn(&St::Value) -> bool,
     D: Fn(&St::Value) -> Option<String>,
 {
-    take_not_implemented();
-    let config = Config {
-        cases: ((cases as f64 * settings.case_scale).round() as u32).max(1),
-        rng_seed: RngSeed::Fixed(settings.seed),
-        failure_persistence: None,
-        max_global_rejects: 8192,
-        // Shrink to the end (proptest reports on stderr when it gives up), within 5 s.
-        max_shrink_iters: 100_000,
-        max_shrink_time: (settings.time_budget.as_millis() as u32 / 4).clamp(100, 5_000),
-        ..Config::default()
-    };
+    let config = Config { rng_seed: RngSeed::Fixed(settings.seed.value), failure_persistence: None, ..Config::default() };
     let mut runner = TestRunner::new(config);
-    let result = runner.run(&strategy, |case| check(&case));
-    let not_implemented = take_not_implemented();
-    match result {
-        Ok(()) => Verdict::Passed,
-        Err(TestError::Fail(why, _)) if not_implemented => Verdict::NotImplemented { message: why.to_string() },
-        Err(TestError::Fail(why, case)) => {
-            // Run the minimal case once more to record its protocol traffic (if any); a
-            // panic of the submission there was already reported by proptest.
-            let rerun = || drop(std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| check(&case))));
-            let ((), calls) = crate::process::client::transcript_of(rerun);
-            Verdict::Failed { message: why.to_string(), counterexample: Some(format!("{case:#?}")), figure: draw(&case), calls }
+    let (mut passed, mut rejected) = (0, 0);
+    let cases = settings.cases(cases);
+    while passed < cases {
+        if context::remaining() == Some(Duration::ZERO) {
+            return out_of_time(settings);
         }
-        Err(TestError::Abort(why)) => Verdict::Errored(format!("the check could not generate its cases: {why}")),
+        let mut tree = match strategy.new_tree(&mut runner) {
+            Ok(tree) => tree,
+            Err(why) => return Verdict::Errored { message: format!("the check could not generate its cases: {why}"), calls: Vec::new() },
+        };
+        match attempt(&check, &tree.current()) {
+            (Ok(()), _) => passed += 1,
+            (Err(CaseError::Rejected(why)), _) => {
+                rejected += 1;
+                if rejected > MAX_REJECTS {
+                    return Verdict::Errored { message: format!("the check rejected {rejected} cases (last: {why})"), calls: Vec::new() };
+                }
+            }
+            (Err(CaseError::NotImplemented(message)), _) => return Verdict::NotImplemented { message },
+            (Err(CaseError::Unanswered(message)), calls) => return Verdict::Errored { message, calls },
+            (Err(CaseError::Fails(message)), calls) => {
+                if !admissible(&tree.current()) {
+                    let message = format!("the check drew a case outside its hypotheses (the oracle fails it too), so it cannot grade: {message}");
+                    return Verdict::Errored { message, calls };
+                }
+                let limit = (settings.check_budget() / 4).clamp(Duration::from_millis(100), Duration::from_secs(5));
+                let describe = |case: &St::Value, message, calls| Failure { message, calls, case: format!("{case:#?}"), figure: draw(case) };
+                let first = describe(&tree.current(), message, calls);
+                let minimal = shrink(&mut tree, first, &check, &admissible, &describe, Instant::now() + limit);
+                return Verdict::Failed { message: minimal.message, counterexample: Some(minimal.case), figure: minimal.figure, calls: minimal.calls };
+            }
+        }
     }
+    Verdict::Passed
 }
 
-/// Runs a check without generated inputs (a frozen answer): `Err` is a failure.
-pub fn single(check: impl FnOnce() -> Result<(), TestCaseError>) -> Verdict {
-    take_not_implemented();
-    let (result, calls) = crate::process::client::transcript_of(check);
-    let not_implemented = take_not_implemented();
-    let reason = |e: TestCaseError| match e {
-        TestCaseError::Fail(r) | TestCaseError::Reject(r) => r.to_string(),
-    };
-    match result {
-        Ok(()) => Verdict::Passed,
-        Err(e) if not_implemented => Verdict::NotImplemented { message: reason(e) },
-        Err(e) => Verdict::Failed { message: reason(e), counterexample: None, figure: None, calls },
+/// A failing case as reported: its message, its calls, its `Debug` text and its drawing.
+struct Failure {
+    message: String,
+    calls: Vec<Call>,
+    case: String,
+    figure: Option<String>,
+}
+
+/// Shrinks a failing case: proptest's simplify/complicate walk, keeping a simplification
+/// only if it still fails, admissibly; returns the last such failure found by `until`.
+fn shrink<T: ValueTree>(
+    tree: &mut T,
+    mut best: Failure,
+    check: &impl Fn(&T::Value) -> Outcome,
+    admissible: &impl Fn(&T::Value) -> bool,
+    describe: &impl Fn(&T::Value, String, Vec<Call>) -> Failure,
+    until: Instant,
+) -> Failure
+where
+    T::Value: std::fmt::Debug,
+{
+    if !tree.simplify() {
+        return best;
+    }
+    for _ in 0..MAX_SHRINK_STEPS {
+        if Instant::now() >= until {
+            break;
+        }
+        let candidate = tree.current();
+        let still_fails = match attempt(check, &candidate) {
+            (Err(CaseError::Fails(message)), calls) if admissible(&candidate) => Some((message, calls)),
+            // The submission stopped answering: keep what was found.
+            (Err(CaseError::Unanswered(_)), _) => break,
+            _ => None,
+        };
+        let more = match still_fails {
+            Some((message, calls)) => {
+                best = describe(&candidate, message, calls);
+                tree.simplify()
+            }
+            None => tree.complicate(),
+        };
+        if !more {
+            break;
+        }
+    }
+    best
+}
+
+fn out_of_time(settings: &Settings) -> Verdict {
+    Verdict::Errored { message: format!("exceeded the time budget of {:.0} s", settings.check_budget().as_secs_f64()), calls: Vec::new() }
+}
+
+/// Runs a check without generated inputs (a frozen answer).
+pub fn single(check: impl Fn() -> Outcome) -> Verdict {
+    match attempt(&|_: &()| check(), &()) {
+        (Ok(()), _) => Verdict::Passed,
+        (Err(CaseError::NotImplemented(message)), _) => Verdict::NotImplemented { message },
+        (Err(CaseError::Unanswered(message)), calls) => Verdict::Errored { message, calls },
+        (Err(CaseError::Fails(message) | CaseError::Rejected(message)), calls) => Verdict::Failed { message, counterexample: None, figure: None, calls },
     }
 }
 
@@ -106,73 +202,94 @@ pub trait Figure {
 /// A submission shared with the checks' worker threads.
 pub type Shared = std::sync::Arc<dyn Submission + Send + Sync>;
 
-/// Runs one check in its own thread, within the time budget; a panic or a timeout of the
-/// submission becomes an [`Verdict::Errored`], never a crash of the harness. A check that
-/// overruns is abandoned (its thread is detached and its result ignored).
+/// Runs one check in its own thread, within [`Settings::check_budget`]; a panic or a
+/// timeout of the submission becomes [`Verdict::Errored`], never a crash of the harness.
+/// The check sees its deadline ([`context::remaining`]) and stops at the next case when
+/// it has passed; a check stuck inside the submission is abandoned (its thread detached).
 pub fn run_check(check: &Check, submission: &Shared, settings: &Settings) -> (Verdict, Duration) {
     let start = Instant::now();
+    let budget = settings.check_budget();
+    let deadline = start + budget;
     let (tx, rx) = std::sync::mpsc::channel();
     let (check_copy, sub, set) = (*check, submission.clone(), settings.clone());
     let spawned = std::thread::Builder::new().name(check.name.to_string()).spawn(move || {
-        let v = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| (check_copy.run)(&*sub, &set)));
+        let v = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| context::with_deadline(deadline, || (check_copy.run)(&*sub, &set))));
         let _ = tx.send(v);
     });
+    let errored = |message: String| Verdict::Errored { message, calls: Vec::new() };
     let verdict = match spawned {
-        Err(e) => Verdict::Errored(format!("could not start the check's thread: {e}")),
-        Ok(_) => match rx.recv_timeout(settings.time_budget) {
-            Ok(Ok(v)) => v,
-            Ok(Err(panic)) => Verdict::Errored(format!("the submission panicked: {}", panic_message(&panic))),
-            Err(_) => Verdict::Errored(format!("exceeded the time budget of {:.0} s", settings.time_budget.as_secs_f64())),
+        Err(e) => errored(format!("could not start the check's thread: {e}")),
+        Ok(_) => loop {
+            // Wake up now and then to notice a stop request.
+            let slice = deadline.saturating_duration_since(Instant::now()).min(Duration::from_millis(50));
+            match rx.recv_timeout(slice) {
+                Ok(Ok(v)) => break v,
+                Ok(Err(panic)) => break errored(format!("the submission panicked: {}", panic_message(&*panic))),
+                Err(_) if settings.stopped() => break errored("not finished: the grading was interrupted".into()),
+                Err(_) if Instant::now() >= deadline => break out_of_time(settings),
+                Err(_) => continue,
+            }
         },
     };
     (verdict, start.elapsed())
 }
 
-fn panic_message(p: &Box<dyn std::any::Any + Send>) -> String {
+fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_else(|| "(non-string panic payload)".into())
 }
 
-/// Grades a submission: every check of the registry, in order, with the points file.
-pub fn grade(submission: &Shared, settings: &Settings, points: &super::Points, mut progress: impl FnMut(usize, usize, &str)) -> super::Report {
+/// Where a grading run is, for a progress display.
+#[derive(Clone, Copy, Debug)]
+pub enum Progress<'a> {
+    /// Check `index` (from 0) of `total` is starting.
+    Started { index: usize, total: usize, check: &'a Check },
+    /// Check `index` of `total` has its result.
+    Finished { index: usize, total: usize, result: &'a super::CheckResult },
+}
+
+/// Grades a submission: every check of the registry, in order, with the points file. When
+/// [`Settings::stop`] is set, the checks not yet finished are reported as errored "not
+/// run" and the report is marked incomplete.
+pub fn grade(submission: &Shared, settings: &Settings, points: &super::Points, mut progress: impl FnMut(Progress<'_>)) -> super::Report {
     let checks = super::registry();
     let total = checks.len();
     let mut results = Vec::with_capacity(total);
-    for (i, check) in checks.iter().enumerate() {
-        progress(i, total, check.name);
-        let (verdict, duration) = run_check(check, submission, settings);
+    let mut incomplete = None;
+    for (index, check) in checks.iter().enumerate() {
+        let (verdict, duration) = if settings.stopped() {
+            incomplete.get_or_insert_with(|| format!("interrupted after {index} of {total} checks"));
+            (Verdict::Errored { message: "not run: the grading was interrupted".into(), calls: Vec::new() }, Duration::ZERO)
+        } else {
+            progress(Progress::Started { index, total, check });
+            run_check(check, submission, settings)
+        };
         results.push(super::report::CheckResult::new(check, verdict, duration, points));
+        progress(Progress::Finished { index, total, result: results.last().expect("just pushed") });
     }
-    progress(total, total, "");
-    super::Report { seed: settings.seed, results }
+    super::Report { seed: settings.seed.clone(), results, incomplete }
 }
 
-/// The body of a test generated by [`crate::grade!`]: runs the named check (if its contract
-/// is among `contracts`, a comma-separated list of trait names) and panics with the full
-/// explanation unless it passes.
-pub fn run_as_test(name: &str, contracts: &str, submission: Shared) {
-    let contracts: Vec<&str> = contracts.split(',').map(str::trim).collect();
+/// The body of a test generated by [`crate::grade!`]: runs the named check and panics with
+/// the full explanation unless it passes.
+pub fn run_as_test(name: &str, submission: Shared) {
     let checks = super::registry();
     let Some(check) = checks.iter().find(|c| c.name == name) else {
         panic!("the harness has no check named {name}: update the grade! macro");
     };
-    if !contracts.contains(&check.contract) {
-        eprintln!("{name}: not graded (contract {} not selected)", check.contract);
-        return;
-    }
     let settings = Settings::default();
     let (verdict, _) = run_check(check, &submission, &settings);
     let result = super::report::CheckResult::new(check, verdict, Duration::ZERO, &super::Points::default());
     if result.status != super::Status::Passed {
-        panic!("\n{}", result.explanation(settings.seed));
+        panic!("\n{}", result.explanation(&settings.seed));
     }
 }
 
-/// Panics unless `names` is exactly the registry's list of checks.
-pub fn assert_names_cover_registry(names: &[&str]) {
-    let registry: Vec<&str> = super::registry().iter().map(|c| c.name).collect();
+/// Panics unless `names` are exactly the registry's checks of `contract`.
+pub fn assert_names_cover_contract(contract: &str, names: &[&str]) {
+    let registry: Vec<&str> = super::registry().iter().filter(|c| c.contract == contract).map(|c| c.name).collect();
     let missing: Vec<&&str> = registry.iter().filter(|n| !names.contains(n)).collect();
     let unknown: Vec<&&str> = names.iter().filter(|n| !registry.contains(n)).collect();
-    assert!(missing.is_empty() && unknown.is_empty(), "grade! macro out of date: missing {missing:?}, unknown {unknown:?}");
+    assert!(missing.is_empty() && unknown.is_empty(), "grade! macro out of date for {contract}: missing {missing:?}, not {contract} checks {unknown:?}");
 }
 
 /// Runs the checks in order until one does not pass: its name and explanation, or `None`
@@ -182,7 +299,7 @@ pub fn first_failure(submission: &Shared, settings: &Settings) -> Option<(&'stat
         let (verdict, _) = run_check(&check, submission, settings);
         let result = super::report::CheckResult::new(&check, verdict, Duration::ZERO, &super::Points::default());
         if result.status != super::Status::Passed {
-            return Some((check.name, result.explanation(settings.seed)));
+            return Some((check.name, result.explanation(&settings.seed)));
         }
     }
     None

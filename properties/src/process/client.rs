@@ -21,48 +21,7 @@ use std::sync::mpsc::{Receiver, RecvTimeoutError};
 use std::sync::Mutex;
 use std::time::Duration;
 
-/// One request of the protocol, and the child's reply line (or why there was none).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Exchange {
-    pub request: String,
-    pub reply: String,
-}
-
-thread_local! {
-    static TRANSCRIPT: std::cell::RefCell<Option<Vec<Exchange>>> = const { std::cell::RefCell::new(None) };
-}
-
-/// The most recent exchanges kept by [`transcript_of`].
-const TRANSCRIPT_KEEP: usize = 16;
-
-/// Runs `f` and returns, with its value, the last exchanges (at most 16) that process
-/// submissions made on this thread meanwhile: what a failing case sent the child, to
-/// replay against it.
-pub fn transcript_of<T>(f: impl FnOnce() -> T) -> (T, Vec<Exchange>) {
-    struct Restore(Option<Vec<Exchange>>);
-    impl Drop for Restore {
-        fn drop(&mut self) {
-            let previous = self.0.take();
-            TRANSCRIPT.with(|t| *t.borrow_mut() = previous);
-        }
-    }
-    let restore = Restore(TRANSCRIPT.with(|t| t.replace(Some(Vec::new()))));
-    let value = f();
-    let calls = TRANSCRIPT.with(|t| t.borrow_mut().take()).unwrap_or_default();
-    drop(restore);
-    (value, calls)
-}
-
-fn record(request: &str, reply: &str) {
-    TRANSCRIPT.with(|t| {
-        if let Some(calls) = t.borrow_mut().as_mut() {
-            if calls.len() == TRANSCRIPT_KEEP {
-                calls.remove(0);
-            }
-            calls.push(Exchange { request: request.to_string(), reply: reply.to_string() });
-        }
-    })
-}
+use crate::grade::context::record;
 
 struct Running {
     child: Child,

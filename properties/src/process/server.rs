@@ -106,7 +106,7 @@ pub fn respond(s: &dyn Submission, line: &str) -> Value {
         Err(why) => error(-32602, format!("invalid params: {why}")),
         Ok(Outcome::UnknownMethod) => error(-32601, format!("method not found: {method}")),
         Ok(Outcome::Unavailable(Unavailable::NotImplemented)) => error(-32601, format!("not implemented: {method}")),
-        Ok(Outcome::Unavailable(Unavailable::Failed(why))) => error(-32000, why),
+        Ok(Outcome::Unavailable(Unavailable::Failed(why) | Unavailable::Unanswered(why))) => error(-32000, why),
         Ok(Outcome::Value(v)) => json!({"jsonrpc": "2.0", "id": id, "result": v}),
     }
 }

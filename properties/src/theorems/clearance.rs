@@ -18,7 +18,7 @@ pub const SAMPLES_PER_LINK: usize = 2000;
 /// the true closest point is within `L/(2N)` of a sample.
 /// Hypothesis: none beyond a valid chain and obstacle (the knee is computed here from the
 /// frames, independently of the oracle's skeleton).
-pub fn clearance_is_brute_force_minimum<S: Redundancy + ?Sized>(s: &S, c: &ClearanceCase) -> Result<(), TestCaseError> {
+pub fn clearance_is_brute_force_minimum<S: Redundancy + ?Sized>(s: &S, c: &ClearanceCase) -> super::Outcome {
     let h = answer("clearance", s.clearance(&c.chain, &c.q, &c.obstacle))?.clearance;
     let frames = forward_kinematics(&c.chain, &c.q).map_err(|e| TestCaseError::reject(e.to_string()))?;
     let n = SAMPLES_PER_LINK;
@@ -45,7 +45,7 @@ pub fn clearance_is_brute_force_minimum<S: Redundancy + ?Sized>(s: &S, c: &Clear
 /// on the generated cases (`‖P_m − C‖ ≥ 0.05`, tie margin 1e-3), so with step `h = 1e-6`
 /// the central difference agrees with `∇H` to about `1e-6` (tolerance `1e-5` relative +
 /// absolute).
-pub fn clearance_gradient_matches_finite_differences<S: Redundancy + ?Sized>(s: &S, c: &ClearanceCase) -> Result<(), TestCaseError> {
+pub fn clearance_gradient_matches_finite_differences<S: Redundancy + ?Sized>(s: &S, c: &ClearanceCase) -> super::Outcome {
     let grad = answer("clearance", s.clearance(&c.chain, &c.q, &c.obstacle))?.gradient;
     ensure(grad.nrows() == c.q.len(), || format!("∇H has {} entries, expected {}", grad.nrows(), c.q.len()))?;
     let step = 1e-6;
@@ -64,7 +64,7 @@ pub fn clearance_gradient_matches_finite_differences<S: Redundancy + ?Sized>(s: 
 }
 
 /// **H, P_m and ∇H equal the oracle's** where the closest point is unique.
-pub fn clearance_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &ClearanceCase) -> Result<(), TestCaseError> {
+pub fn clearance_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &ClearanceCase) -> super::Outcome {
     let got = answer("clearance", s.clearance(&c.chain, &c.q, &c.obstacle))?;
     let clr = oracle::clearance::clearance(&c.chain, &c.q, &c.obstacle).map_err(|e| TestCaseError::reject(e.to_string()))?;
     let grad = clr.gradient(&c.chain, &c.q).map_err(|e| TestCaseError::reject(e.to_string()))?;

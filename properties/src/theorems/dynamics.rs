@@ -35,7 +35,7 @@ fn l1(v: &[f64]) -> f64 {
 }
 
 /// A vector answer of length `n`, or a failure naming the method.
-fn vector(method: &str, a: Answer<Vec<f64>>, n: usize) -> Result<Vec<f64>, TestCaseError> {
+fn vector(method: &str, a: Answer<Vec<f64>>, n: usize) -> Result<Vec<f64>, super::CaseError> {
     let v = answer(method, a)?;
     ensure(v.len() == n, || format!("{method}: {} entries, expected {n}", v.len()))?;
     ensure(v.iter().all(|x| x.is_finite()), || format!("{method}: non-finite entries {v:?}"))?;
@@ -43,13 +43,13 @@ fn vector(method: &str, a: Answer<Vec<f64>>, n: usize) -> Result<Vec<f64>, TestC
 }
 
 /// A matrix answer of shape `rows × cols`, or a failure naming the method.
-fn matrix(method: &str, a: Answer<Mat<f64>>, rows: usize, cols: usize) -> Result<Mat<f64>, TestCaseError> {
+fn matrix(method: &str, a: Answer<Mat<f64>>, rows: usize, cols: usize) -> Result<Mat<f64>, super::CaseError> {
     let m = answer(method, a)?;
     ensure(m.nrows() == rows && m.ncols() == cols, || format!("{method}: {}×{}, expected {rows}×{cols}", m.nrows(), m.ncols()))?;
     Ok(m)
 }
 
-fn inertia_of<S: Dynamics + ?Sized>(s: &S, robot: &Robot, q: &[f64]) -> Result<Mat<f64>, TestCaseError> {
+fn inertia_of<S: Dynamics + ?Sized>(s: &S, robot: &Robot, q: &[f64]) -> Result<Mat<f64>, super::CaseError> {
     let n = robot.dof();
     matrix("inertia_matrix", s.inertia_matrix(robot, q), n, n)
 }
@@ -70,7 +70,7 @@ fn oracle_failure(what: &str, e: impl std::fmt::Display) -> TestCaseError {
 /// factorization `M = L Lᵀ` (faer `llt`) exists, and the smallest eigenvalue is above the
 /// round-off level of the largest, `λ_min > 100 n ε λ_max` (on the generated robots
 /// `λ_min/λ_max` is many orders of magnitude larger).
-pub fn inertia_matrix_symmetric_positive_definite<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn inertia_matrix_symmetric_positive_definite<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let n = c.robot.dof();
     let m = inertia_of(s, &c.robot, &c.q)?;
     let scale = max_abs(m.as_ref());
@@ -91,7 +91,7 @@ pub fn inertia_matrix_symmetric_positive_definite<S: Dynamics + ?Sized>(s: &S, c
 /// terms. It holds for the Christoffel factorization but does not characterise it (see
 /// [`mdot_minus_two_s_is_skew_symmetric`]). Tolerance `1e-9` relative to
 /// `max(max|S| ‖q̇‖₁, max|c|)`.
-pub fn factorization_reproduces_velocity_terms<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn factorization_reproduces_velocity_terms<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let n = c.robot.dof();
     let f = matrix("factorization", s.factorization(&c.robot, &c.q, &c.dq), n, n)?;
     let v = vector("velocity_terms", s.velocity_terms(&c.robot, &c.q, &c.dq), n)?;
@@ -110,7 +110,7 @@ pub const MDOT_STEP: f64 = 1e-6;
 /// below `1e-9 max|M|` on the generated states (`‖q̇‖∞ ≤ 2`). With `N = Ṁ − 2S`, checked:
 /// `|N_ij + N_ji| ≤ 1e-6 · (max|M| max(‖q̇‖∞, 1) + max|S|)`. A factorization that
 /// reproduces `c` but is not Christoffel's (e.g. `Ṁ − ½ (∂(M q̇)/∂q)ᵀ`) fails here.
-pub fn mdot_minus_two_s_is_skew_symmetric<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn mdot_minus_two_s_is_skew_symmetric<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let n = c.robot.dof();
     let h = MDOT_STEP;
     let plus = inertia_of(s, &c.robot, &along(&c.q, h, &c.dq))?;
@@ -130,7 +130,7 @@ pub fn mdot_minus_two_s_is_skew_symmetric<S: Dynamics + ?Sized>(s: &S, c: &Robot
 /// [`mdot_minus_two_s_is_skew_symmetric`]). This pins `S` down, where `S q̇ = c` and the
 /// skew symmetry do not: `S + A` with `A` skew and `A q̇ = 0` satisfies both. Tolerance
 /// `1e-6` relative to `max|M| max(‖q̇‖₁, 1) + max|S|`.
-pub fn factorization_is_christoffel<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn factorization_is_christoffel<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let n = c.robot.dof();
     let h = MDOT_STEP;
     let mut partials = Vec::with_capacity(n);
@@ -155,7 +155,7 @@ pub fn factorization_is_christoffel<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) 
 /// with slope `M`, and its value at `q̈ = 0` is the part quadratic in `q̇` (`c`) plus the part
 /// at rest (`g`). Tolerance `1e-9` relative to the largest of `max|M| ‖q̈‖₁`, `max|c|`,
 /// `max|g|`, `max|τ|`.
-pub fn newton_euler_equals_model_terms<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn newton_euler_equals_model_terms<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let (r, n) = (&c.robot, c.robot.dof());
     let tau = vector("inverse_dynamics", s.inverse_dynamics(r, &c.q, &c.dq, &c.ddq, true, None), n)?;
     let m = inertia_of(s, r, &c.q)?;
@@ -169,7 +169,7 @@ pub fn newton_euler_equals_model_terms<S: Dynamics + ?Sized>(s: &S, c: &RobotCas
 /// **`NE₀(q, 0, 0) = 0`**: at rest, without gravity and without a wrench no effort is
 /// needed (every link wrench `m a`, `h × a` vanishes with `a = 0`). Tolerance `1e-9`
 /// relative to `max|g(q)|` (the submission's gravity terms), at least `1e-9`.
-pub fn newton_euler_at_rest_without_gravity_is_zero<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn newton_euler_at_rest_without_gravity_is_zero<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let (r, n) = (&c.robot, c.robot.dof());
     let zero = vec![0.0; n];
     let tau = vector("inverse_dynamics", s.inverse_dynamics(r, &c.q, &zero, &zero, false, None), n)?;
@@ -182,7 +182,7 @@ pub fn newton_euler_at_rest_without_gravity_is_zero<S: Dynamics + ?Sized>(s: &S,
 /// `F_e = (f_e, μ_e)` on the environment (base frame, moment about `O_n`) deliver the power
 /// `q̇ᵀτ = (J q̇)ᵀ F_e` for every virtual `q̇`. Tolerance `1e-9` relative to
 /// `max|J| ‖F_e‖₁`.
-pub fn static_wrench_is_jacobian_transpose<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn static_wrench_is_jacobian_transpose<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let (r, n) = (&c.robot, c.robot.dof());
     let zero = vec![0.0; n];
     let tau = vector("inverse_dynamics", s.inverse_dynamics(r, &c.q, &zero, &zero, false, Some(c.wrench)), n)?;
@@ -195,7 +195,7 @@ pub fn static_wrench_is_jacobian_transpose<S: Dynamics + ?Sized>(s: &S, c: &Robo
 /// (the robot's gravity), with the submission's own `J`: the tip load enters the backward
 /// recursion linearly and does not depend on the motion. Tolerance `1e-9` relative to the
 /// largest of `max|J| ‖F_e‖₁` and `max|NE|`.
-pub fn wrench_adds_jacobian_transpose_in_motion<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn wrench_adds_jacobian_transpose_in_motion<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let (r, n) = (&c.robot, c.robot.dof());
     let loaded = vector("inverse_dynamics", s.inverse_dynamics(r, &c.q, &c.dq, &c.ddq, true, Some(c.wrench)), n)?;
     let free = vector("inverse_dynamics", s.inverse_dynamics(r, &c.q, &c.dq, &c.ddq, true, None), n)?;
@@ -208,7 +208,7 @@ pub fn wrench_adds_jacobian_transpose_in_motion<S: Dynamics + ?Sized>(s: &S, c: 
 /// the generalised forces of the potential. `∂U/∂q_k` by central differences with step
 /// `1e-5` (truncation `≤ 2·10⁻¹¹ max|∂³U/∂q_k³|`, round-off `≈ 2·10⁻¹¹ |U|`). Tolerance
 /// `1e-6` relative to `max(|U(q)|, max|g|)`.
-pub fn gravity_terms_are_potential_gradient<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn gravity_terms_are_potential_gradient<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let (r, n) = (&c.robot, c.robot.dof());
     let g = vector("gravity_terms", s.gravity_terms(r, &c.q), n)?;
     let zero = vec![0.0; n];
@@ -226,7 +226,7 @@ pub fn gravity_terms_are_potential_gradient<S: Dynamics + ?Sized>(s: &S, c: &Rob
 
 /// **`T(q, q̇) = ½ q̇ᵀ M(q) q̇`** with the submission's own kinetic energy and `M`.
 /// Tolerance `1e-9` relative to `max|M| ‖q̇‖₁²`.
-pub fn kinetic_energy_is_quadratic_form<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn kinetic_energy_is_quadratic_form<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let (t, _) = answer("energy", s.energy(&c.robot, &c.q, &c.dq))?;
     let m = inertia_of(s, &c.robot, &c.q)?;
     let dq = col(&c.dq);
@@ -238,7 +238,7 @@ pub fn kinetic_energy_is_quadratic_form<S: Dynamics + ?Sized>(s: &S, c: &RobotCa
 /// **`NE(q, q̇, q̈; F_e)` equals the oracle's** (the robot's gravity and the case's wrench):
 /// the inverse dynamics of a given robot is unique. Tolerance `1e-8` relative to the
 /// oracle's magnitudes (`max|τ|`, `max|M| ‖q̈‖₁`, `max|J| ‖F_e‖₁`).
-pub fn inverse_dynamics_matches_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn inverse_dynamics_matches_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let (r, n) = (&c.robot, c.robot.dof());
     let got = vector("inverse_dynamics", s.inverse_dynamics(r, &c.q, &c.dq, &c.ddq, true, Some(c.wrench)), n)?;
     let expected = Oracle.inverse_dynamics(r, &c.q, &c.dq, &c.ddq, true, Some(c.wrench)).map_err(|e| oracle_failure("NE", e))?;
@@ -250,7 +250,7 @@ pub fn inverse_dynamics_matches_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCas
 
 /// **`M(q)` equals the oracle's** (the inertia matrix of a given robot is unique).
 /// Tolerance `1e-8` relative to `max|M|`.
-pub fn inertia_matrix_matches_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn inertia_matrix_matches_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let got = inertia_of(s, &c.robot, &c.q)?;
     let expected = Oracle.inertia_matrix(&c.robot, &c.q).map_err(|e| oracle_failure("M", e))?;
     mat_close("M(q) (must equal the oracle's)", got.as_ref(), expected.as_ref(), Tol::scaled(1e-8, max_abs(expected.as_ref())))
@@ -258,7 +258,7 @@ pub fn inertia_matrix_matches_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase)
 
 /// **`g(q)` equals the oracle's.** Tolerance `1e-8` relative to `Σ_i m_i ‖g₀‖ · max(‖p_ci‖, 1)`
 /// (a bound on the gravity torques' magnitude from the robot's data; `g₀` the gravity vector).
-pub fn gravity_terms_match_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn gravity_terms_match_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let (r, n) = (&c.robot, c.robot.dof());
     let got = vector("gravity_terms", s.gravity_terms(r, &c.q), n)?;
     let expected = Oracle.gravity_terms(r, &c.q).map_err(|e| oracle_failure("g", e))?;
@@ -270,7 +270,7 @@ pub fn gravity_terms_match_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) ->
 
 /// **The geometric Jacobian of `O_n` equals the oracle's** (6×n, linear rows first).
 /// Tolerance `1e-9` relative to `max|J|`.
-pub fn jacobian_matches_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn jacobian_matches_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let got = matrix("jacobian", s.jacobian(&c.robot, &c.q), 6, c.robot.dof())?;
     let expected = Oracle.jacobian(&c.robot, &c.q).map_err(|e| oracle_failure("J", e))?;
     mat_close("J(q) (must equal the oracle's)", got.as_ref(), expected.as_ref(), Tol::scaled(1e-9, max_abs(expected.as_ref())))
@@ -284,7 +284,7 @@ pub const ENERGY_STEPS: usize = 800;
 pub const ENERGY_RTOL: f64 = 1e-6;
 
 /// `q̈ = M⁻¹ (τ − c − g)` from the submission's own `M`, `c`, `g` (Cholesky).
-fn own_forward_dynamics<S: Dynamics + ?Sized>(s: &S, r: &Robot, q: &[f64], dq: &[f64], tau: &[f64]) -> Result<Vec<f64>, TestCaseError> {
+fn own_forward_dynamics<S: Dynamics + ?Sized>(s: &S, r: &Robot, q: &[f64], dq: &[f64], tau: &[f64]) -> Result<Vec<f64>, super::CaseError> {
     let n = r.dof();
     let m = inertia_of(s, r, q)?;
     let v = vector("velocity_terms", s.velocity_terms(r, q, dq), n)?;
@@ -302,7 +302,7 @@ type Samples = Vec<(f64, Vec<f64>, Vec<f64>)>;
 
 /// The samples `k = 0..=ENERGY_STEPS` of the classical RK4 integration of the submission's
 /// own model under `τ(t)`.
-fn simulate_own_model<S: Dynamics + ?Sized>(s: &S, r: &Robot, q0: &[f64], dq0: &[f64], torque: &dyn Fn(f64) -> Vec<f64>) -> Result<Samples, TestCaseError> {
+fn simulate_own_model<S: Dynamics + ?Sized>(s: &S, r: &Robot, q0: &[f64], dq0: &[f64], torque: &dyn Fn(f64) -> Vec<f64>) -> Result<Samples, super::CaseError> {
     let dt = ENERGY_DT;
     let mut out = vec![(0.0, q0.to_vec(), dq0.to_vec())];
     let (mut q, mut dq) = (q0.to_vec(), dq0.to_vec());
@@ -328,7 +328,7 @@ fn simulate_own_model<S: Dynamics + ?Sized>(s: &S, r: &Robot, q0: &[f64], dq0: &
 
 /// Checks `E(t_k) − E(0) = W(t_k) = ∫₀^{t_k} q̇ᵀτ dt` at the even samples (Simpson's rule
 /// on the samples), with the submission's own energies.
-fn energy_balance<S: Dynamics + ?Sized>(s: &S, r: &Robot, q0: &[f64], dq0: &[f64], torque: &dyn Fn(f64) -> Vec<f64>) -> Result<(), TestCaseError> {
+fn energy_balance<S: Dynamics + ?Sized>(s: &S, r: &Robot, q0: &[f64], dq0: &[f64], torque: &dyn Fn(f64) -> Vec<f64>) -> super::Outcome {
     // Ask for the energy first: a submission without it is told so before a simulation of
     // 3200 model evaluations (each a round trip in process mode).
     answer("energy", s.energy(r, q0, dq0))?;
@@ -380,7 +380,7 @@ fn energy_balance<S: Dynamics + ?Sized>(s: &S, r: &Robot, q0: &[f64], dq0: &[f64
 /// (light distal links swinging under gravity) with `λ_min(M)/λ_max(M)` down to `2·10⁻⁵`;
 /// on 6000 cases (seeds 1, 2, 7) the oracle's largest drift was `4·10⁻³` of the tolerance at
 /// this `dt`, and `0.97` of it at `4 dt` (the `dt⁴` law: a factor 256 per factor 4).
-pub fn energy_balance_along_simulated_motion<S: Dynamics + ?Sized>(s: &S, c: &EnergyCase) -> Result<(), TestCaseError> {
+pub fn energy_balance_along_simulated_motion<S: Dynamics + ?Sized>(s: &S, c: &EnergyCase) -> super::Outcome {
     let torque = |t: f64| c.torque.at(t);
     energy_balance(s, &c.case.robot, &c.case.q, &c.case.dq, &torque)
 }
@@ -388,7 +388,7 @@ pub fn energy_balance_along_simulated_motion<S: Dynamics + ?Sized>(s: &S, c: &En
 /// **Without efforts the energy is conserved**: the special case `τ = 0` of
 /// [`energy_balance_along_simulated_motion`] (same integration and tolerance), a free
 /// motion under gravity from the case's `(q, q̇)`: `|E(t) − E(0)| ≤` [`ENERGY_RTOL`]` · max(scale, 1)`.
-pub fn energy_conserved_in_free_motion<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn energy_conserved_in_free_motion<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let n = c.robot.dof();
     let torque = |_: f64| vec![0.0; n];
     energy_balance(s, &c.robot, &c.q, &c.dq, &torque)
@@ -399,7 +399,7 @@ pub fn energy_conserved_in_free_motion<S: Dynamics + ?Sized>(s: &S, c: &RobotCas
 /// relative to `max(‖q̈‖∞, 1)` times the condition number `λ_max/λ_min` of `M`, capped at
 /// `1e4` (the error of a Cholesky solve grows with it). (About the oracle itself: the
 /// contract has no forward dynamics.)
-pub fn forward_dynamics_inverts_newton_euler(c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn forward_dynamics_inverts_newton_euler(c: &RobotCase) -> super::Outcome {
     let r = &c.robot;
     let tau = Oracle.inverse_dynamics(r, &c.q, &c.dq, &c.ddq, true, None).map_err(|e| oracle_failure("NE", e))?;
     let ddq = oracle::dynamics::forward_dynamics(r, &c.q, &c.dq, &tau).map_err(|e| oracle_failure("the forward dynamics", e))?;
@@ -413,7 +413,7 @@ pub fn forward_dynamics_inverts_newton_euler(c: &RobotCase) -> Result<(), TestCa
 /// `(q, q̇)` under the case's `τ(t)` (`dt =` [`ENERGY_DT`], [`ENERGY_STEPS`] steps) equals
 /// the one the energy theorems integrate for the [`Oracle`] submission, sample by sample,
 /// within `1e-9` relative to the largest state entry. (About the oracle itself.)
-pub fn oracle_simulate_matches_rk4(c: &EnergyCase) -> Result<(), TestCaseError> {
+pub fn oracle_simulate_matches_rk4(c: &EnergyCase) -> super::Outcome {
     let r = &c.case.robot;
     let torque = |t: f64| c.torque.at(t);
     let ours = simulate_own_model(&Oracle, r, &c.case.q, &c.case.dq, &torque)?;
@@ -433,7 +433,7 @@ pub fn oracle_simulate_matches_rk4(c: &EnergyCase) -> Result<(), TestCaseError> 
 /// oracle's [`regressor`] and the stacked standard parameters `π` of the case's robot
 /// (random physical parameters), with gravity. Tolerance `1e-9` relative to
 /// `max|Y| ‖π‖₁`. (About the oracle itself: the contract has no regressor.)
-pub fn regressor_times_parameters_is_newton_euler(c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn regressor_times_parameters_is_newton_euler(c: &RobotCase) -> super::Outcome {
     let r = &c.robot;
     let y = regressor(r.chain(), r.gravity(), &c.q, &c.dq, &c.ddq).map_err(|e| oracle_failure("the regressor", e))?;
     let pi = r.parameter_vector();
@@ -446,7 +446,7 @@ pub fn regressor_times_parameters_is_newton_euler(c: &RobotCase) -> Result<(), T
 /// `β = combination · π` from the oracle's [`base_parameters`] (default options), at the
 /// case's state (not one of the sampled states). Tolerance `1e-8` relative to
 /// `max|Y| ‖π‖₁`.
-pub fn base_parameters_reproduce_newton_euler(c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn base_parameters_reproduce_newton_euler(c: &RobotCase) -> super::Outcome {
     let r = &c.robot;
     let base = base_parameters(r.chain(), r.gravity(), &BaseParameterOptions::default()).map_err(|e| oracle_failure("the base parameters", e))?;
     let y = regressor(r.chain(), r.gravity(), &c.q, &c.dq, &c.ddq).map_err(|e| oracle_failure("the regressor", e))?;
@@ -484,7 +484,7 @@ fn weyl_state(n: usize, s: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
 /// [`RANK_ZERO_RTOL`]` · σ_max`. Cases with a singular value between that and
 /// [`RANK_TRUSTED_RTOL`]` · σ_max` are rejected (ambiguous rank). The rank is generic: any
 /// `N n ≥ 10 n` generic states give the dimension of the span of `Y` over all states.
-pub fn base_parameter_count_is_regressor_rank(c: &RobotCase) -> Result<(), TestCaseError> {
+pub fn base_parameter_count_is_regressor_rank(c: &RobotCase) -> super::Outcome {
     let r = &c.robot;
     let n = r.dof();
     assert!(3 * n <= PRIMES.len(), "Weyl sequence of dimension {} > {}", 3 * n, PRIMES.len());
@@ -512,7 +512,7 @@ pub fn base_parameter_count_is_regressor_rank(c: &RobotCase) -> Result<(), TestC
     let sv = w.singular_values().map_err(|e| TestCaseError::fail(format!("SVD of the stacked regressor: {e:?}")))?;
     let top = sv[0];
     if let Some(&x) = sv.iter().find(|&&x| x > RANK_ZERO_RTOL * top && x < RANK_TRUSTED_RTOL * top) {
-        return Err(TestCaseError::reject(format!("ambiguous rank: σ = {:.3e} σ_max", x / top)));
+        return Err(super::CaseError::Rejected(format!("ambiguous rank: σ = {:.3e} σ_max", x / top)));
     }
     let rank = sv.iter().filter(|&&x| x > RANK_ZERO_RTOL * top).count();
     ensure(base.count() == rank, || {

@@ -11,7 +11,7 @@ fn oracle_err(e: oracle::OracleError) -> TestCaseError {
     TestCaseError::reject(e.to_string())
 }
 
-fn in_box(tau: &[f64], bounds: &[f64]) -> Result<(), TestCaseError> {
+fn in_box(tau: &[f64], bounds: &[f64]) -> super::Outcome {
     ensure(tau.len() == bounds.len(), || format!("τ has {} entries, expected {}", tau.len(), bounds.len()))?;
     for (i, (t, b)) in tau.iter().zip(bounds).enumerate() {
         ensure(t.is_finite() && t.abs() <= b * (1.0 + 1e-12), || format!("τ_{} = {t} violates |τ_{}| ≤ T_{} = {b}", i + 1, i + 1, i + 1))?;
@@ -28,7 +28,7 @@ pub fn energy_acceleration_at_rest(c: &Ex4Case, tau: &[f64]) -> Result<f64, Test
 /// **Bang-bang decreases E fastest (item i).** With `Ė = q̇ᵀτ` and `|τ_i| ≤ T_i`, the
 /// submission's `τ` lies in the box and `q̇ᵀτ = −Σ T_j |q̇_j| ≤ q̇ᵀτ'` for every `τ'` in the
 /// box (here a random one). Hypotheses: no contact, no friction.
-pub fn bang_bang_minimises_energy_rate<S: EnergyDecrease + ?Sized>(s: &S, c: &Ex4Case) -> Result<(), TestCaseError> {
+pub fn bang_bang_minimises_energy_rate<S: EnergyDecrease + ?Sized>(s: &S, c: &Ex4Case) -> super::Outcome {
     let tau = answer("fastest_energy_decrease", s.fastest_energy_decrease(&c.robot, &c.q, &c.dq, &c.bounds))?;
     in_box(&tau, &c.bounds)?;
     let rate: f64 = c.dq.iter().zip(&tau).map(|(v, t)| v * t).sum();
@@ -43,7 +43,7 @@ pub fn bang_bang_minimises_energy_rate<S: EnergyDecrease + ?Sized>(s: &S, c: &Ex
 /// `Ë(τ) = τᵀM⁻¹τ − gᵀM⁻¹τ`, strictly convex with minimiser `g/2` and minimum
 /// `−¼ gᵀM⁻¹g < 0`. So the submission's `τ` is feasible (`T_i = 5 max|g_i| ≥ |g_i|/2`),
 /// attains `−¼ gᵀM⁻¹g` and is below `Ë(τ')` for a random feasible `τ'`.
-pub fn half_gravity_minimises_energy_acceleration<S: EnergyDecrease + ?Sized>(s: &S, c: &Ex4Case) -> Result<(), TestCaseError> {
+pub fn half_gravity_minimises_energy_acceleration<S: EnergyDecrease + ?Sized>(s: &S, c: &Ex4Case) -> super::Outcome {
     let tau = answer("energy_decrease_at_rest", s.energy_decrease_at_rest(&c.robot, &c.q, &c.bounds))?;
     in_box(&tau, &c.bounds)?;
     let g = dynamics::gravity_terms(&c.robot, &c.q).map_err(oracle_err)?;
@@ -60,7 +60,7 @@ pub fn half_gravity_minimises_energy_acceleration<S: EnergyDecrease + ?Sized>(s:
 /// `(q₀, 0)` with `τ` held constant (RK4, `h = 0.01` s in 50 steps): `E(h) − E(0) < 0` and
 /// `(E(h) − E(0)) / (Ë h²/2) ∈ [0.99, 1.01]` (the cubic term vanishes at rest, so the
 /// relative error is `O(h²)`).
-pub fn energy_decreases_from_rest<S: EnergyDecrease + ?Sized>(s: &S, c: &Ex4Case) -> Result<(), TestCaseError> {
+pub fn energy_decreases_from_rest<S: EnergyDecrease + ?Sized>(s: &S, c: &Ex4Case) -> super::Outcome {
     let tau = answer("energy_decrease_at_rest", s.energy_decrease_at_rest(&c.robot, &c.q, &c.bounds))?;
     in_box(&tau, &c.bounds)?;
     let h = 0.01;

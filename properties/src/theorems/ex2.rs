@@ -31,7 +31,7 @@ fn tol(scale: f64) -> Tol {
 
 /// **The model is the general DH model.** `M(q)`, `c(q, q̇)`, `g(q)` equal the oracle's
 /// Newton–Euler/CRBA values for the robot of Fig. 2 with these parameters.
-pub fn model_matches_oracle<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> Result<(), TestCaseError> {
+pub fn model_matches_oracle<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> super::Outcome {
     let p = &c.parameters;
     let robot = ex2::robot(p).map_err(oracle_err)?;
     let [q, dq, _] = c.states[0];
@@ -51,7 +51,7 @@ pub fn model_matches_oracle<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> Result<
 /// **The factorization is Christoffel's** (on the submission's own outputs): `S q̇ = c` and
 /// `Ṁ − 2S` is skew-symmetric, with `Ṁ` by central differences (step 1e-6) of the
 /// submission's own `M` along `q̇`; tolerance `1e-6` (the FD error is ~1e-10).
-pub fn factorization_is_christoffel<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> Result<(), TestCaseError> {
+pub fn factorization_is_christoffel<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> super::Outcome {
     let p = &c.parameters;
     let [q, dq, _] = c.states[0];
     let sm = answer("factorization", s.factorization(p, q, dq))?;
@@ -72,7 +72,7 @@ pub fn factorization_is_christoffel<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) ->
 /// Newton–Euler) at every state of the case, and the regressors stacked over the states
 /// have full column rank `p = 6` (the number of base parameters with `g₀` known). Any
 /// other valid minimal set passes.
-pub fn regressor_is_valid_and_minimal<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> Result<(), TestCaseError> {
+pub fn regressor_is_valid_and_minimal<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> super::Outcome {
     let p = &c.parameters;
     let robot = ex2::robot(p).map_err(oracle_err)?;
     let a = answer("coefficients", s.coefficients(p))?;
@@ -97,7 +97,7 @@ pub fn regressor_is_valid_and_minimal<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) 
 }
 
 /// **`τ_d(t)` is Newton–Euler along `q_d = (2t, π/4)`** (`q̇_d = (2, 0)`, `q̈_d = 0`).
-pub fn desired_torque_matches_oracle<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> Result<(), TestCaseError> {
+pub fn desired_torque_matches_oracle<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> super::Outcome {
     let p = &c.parameters;
     let robot = ex2::robot(p).map_err(oracle_err)?;
     let t = c.states[0][0][0].abs();
@@ -110,11 +110,11 @@ pub fn desired_torque_matches_oracle<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -
 /// **The equilibria are all of them, and only them.** The submission's list, in any order
 /// and modulo 2π, equals the oracle's root search of `g(q) = 0` over `(−π, π]²`.
 /// Hypotheses (enforced by rejecting the case): `||a₅| − |a₄|| ≥ 0.05`, `|a₆| ≥ 0.05`.
-pub fn equilibria_are_complete<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> Result<(), TestCaseError> {
+pub fn equilibria_are_complete<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> super::Outcome {
     let p = &c.parameters;
     let a = cf::coefficients(p);
     if (a[4].abs() - a[3].abs()).abs() < 0.05 || a[5].abs() < 0.05 {
-        return Err(TestCaseError::reject("families too close to merging"));
+        return Err(super::CaseError::Rejected("families too close to merging".into()));
     }
     let robot = ex2::robot(p).map_err(oracle_err)?;
     let expected = ex2::equilibria(&robot, 24).map_err(oracle_err)?;
@@ -142,7 +142,7 @@ pub fn equilibria_are_complete<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> Resu
 /// **The balancing parameters cancel gravity.** The submission's parameters differ from
 /// the given ones only in the centres of mass, are physically valid, and give `g(q) = 0` at
 /// every state of the case (oracle's Newton–Euler).
-pub fn balancing_cancels_gravity<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> Result<(), TestCaseError> {
+pub fn balancing_cancels_gravity<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> super::Outcome {
     let p = &c.parameters;
     let b = answer("balancing", s.balancing(p))?;
     ensure(b.l1 == p.l1 && b.l2 == p.l2 && b.g0 == p.g0 && b.m1 == p.m1 && b.m2 == p.m2 && b.ic1 == p.ic1 && b.ic2 == p.ic2, || {
@@ -159,7 +159,7 @@ pub fn balancing_cancels_gravity<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> Re
 /// **The tip acceleration is `J_yz M⁻¹ J_yzᵀ F`.** For balanced parameters at rest with
 /// `τ = 0`, the submission's `(p̈_y, p̈_z)` equals the oracle's forward dynamics under the tip
 /// force `(0, F_y, F_z)`.
-pub fn tip_acceleration_matches_oracle<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> Result<(), TestCaseError> {
+pub fn tip_acceleration_matches_oracle<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> super::Outcome {
     let p = cf::balanced(&c.parameters);
     let [q, f, _] = c.states[0];
     let got = answer("tip_acceleration", s.tip_acceleration(&p, q, f))?;

@@ -9,7 +9,7 @@ use proptest::test_runner::TestCaseError;
 
 /// **`P_e` and `J` equal the oracle's** (forward kinematics of frame `n` and its geometric
 /// Jacobian, linear rows first, base frame).
-pub fn kinematics_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &Arm) -> Result<(), TestCaseError> {
+pub fn kinematics_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &Arm) -> super::Outcome {
     let p = answer("end_effector_position", s.end_effector_position(&c.chain, &c.q))?;
     let f = oracle::kinematics::forward_kinematics(&c.chain, &c.q).map_err(|e| TestCaseError::reject(e.to_string()))?;
     let expected = f[c.chain.dof()].pos.0;
@@ -24,7 +24,7 @@ pub fn kinematics_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &Arm) -> Resu
 
 /// **The Jacobian's linear rows are the derivative of the submission's own `P_e(q)`**
 /// (central differences, step 1e-6, tolerance 1e-6).
-pub fn jacobian_is_derivative_of_position<S: Redundancy + ?Sized>(s: &S, c: &Arm) -> Result<(), TestCaseError> {
+pub fn jacobian_is_derivative_of_position<S: Redundancy + ?Sized>(s: &S, c: &Arm) -> super::Outcome {
     let n = c.chain.dof();
     let j = answer("end_effector_jacobian", s.end_effector_jacobian(&c.chain, &c.q))?;
     ensure(j.nrows() == 6 && j.ncols() == n, || format!("J is {}×{}, expected 6×{n}", j.nrows(), j.ncols()))?;
@@ -37,7 +37,7 @@ pub fn jacobian_is_derivative_of_position<S: Redundancy + ?Sized>(s: &S, c: &Arm
             let (pp, pm) = (answer("end_effector_position", s.end_effector_position(&c.chain, &qp))?, answer("end_effector_position", s.end_effector_position(&c.chain, &qm))?);
             Ok((0..3).map(|r| (pp[r] - pm[r]) / (2.0 * h)).collect::<Vec<f64>>())
         })
-        .collect::<Result<Vec<_>, TestCaseError>>()?;
+        .collect::<Result<Vec<_>, super::CaseError>>()?;
     let fd = Mat::from_fn(3, n, |r, k| fd[k][r]);
     mat_close("linear rows of J against central differences of P_e(q)", j.subrows(0, 3), fd.as_ref(), Tol::scaled(1e-6, 1.0))
 }

@@ -14,7 +14,7 @@ fn tol_for(j: &Mat<f64>, v: &Col<f64>) -> Tol {
 
 /// **PG realises the primary task exactly.** For `J` (m×n) of full row rank,
 /// `J q̇_PG = v` for every `v`, `α` and `∇H`, because `J (I − J# J) = 0` and `J J# = I`.
-pub fn pg_realises_primary_task<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> Result<(), TestCaseError> {
+pub fn pg_realises_primary_task<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> super::Outcome {
     let qdot = answer_col("projected_gradient", s.projected_gradient(c.j.as_ref(), &c.v, c.alpha, &c.grad), c.j.ncols())?;
     ensure(qdot.nrows() == c.j.ncols(), || format!("q̇_PG has {} entries, expected {}", qdot.nrows(), c.j.ncols()))?;
     col_close("J q̇_PG (must equal v)", &(&c.j * &qdot), &c.v, tol_for(&c.j, &c.v))
@@ -24,7 +24,7 @@ pub fn pg_realises_primary_task<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> Re
 /// With `q̇_0 = q̇_PG(∇H = 0)` (the minimum-norm solution), the secondary term
 /// `δ = q̇_PG − q̇_0 = α P ∇H` satisfies `J δ = 0` and `∇Hᵀ δ = α ‖P ∇H‖² ≥ 0`, and
 /// `δ ⊥ q̇_0` (`q̇_0 ∈ row(J)`). Hypotheses: `J` full row rank, `α > 0`.
-pub fn pg_secondary_term_in_null_space<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> Result<(), TestCaseError> {
+pub fn pg_secondary_term_in_null_space<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> super::Outcome {
     let n = c.j.ncols();
     let qdot = answer_col("projected_gradient", s.projected_gradient(c.j.as_ref(), &c.v, c.alpha, &c.grad), c.j.ncols())?;
     let q0 = answer_col("projected_gradient", s.projected_gradient(c.j.as_ref(), &c.v, c.alpha, &Col::zeros(n)), c.j.ncols())?;
@@ -48,7 +48,7 @@ pub fn pg_secondary_term_in_null_space<S: Redundancy + ?Sized>(s: &S, c: &PgCase
 /// whose velocity is the second task, for any `n` — here generated that way. (The task
 /// order does not matter here: both tasks are then compatible and either order returns
 /// the minimum-norm solution of the stacked system, which is `q̇_PG`.)
-pub fn tp_equals_pg_when_realisable<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> Result<(), TestCaseError> {
+pub fn tp_equals_pg_when_realisable<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> super::Outcome {
     let grad = c.j2.transpose() * &c.u + c.j1.transpose() * &c.s;
     let pg = answer_col("projected_gradient", s.projected_gradient(c.j1.as_ref(), &c.v1, c.alpha, &grad), c.j1.ncols())?;
     let v2 = &c.j2 * &pg;
@@ -59,7 +59,7 @@ pub fn tp_equals_pg_when_realisable<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -
 /// **Without the hypothesis, TP still realises both tasks and is never longer than PG.**
 /// For an arbitrary `∇H` and `v₂ := J₂ q̇_PG`: `J₁ q̇_TP = v₁`, `J₂ q̇_TP = v₂`, and
 /// `‖q̇_TP‖ ≤ ‖q̇_PG‖` (TP keeps only the projection of `α P₁∇H` onto `row(J₂P₁)`).
-pub fn tp_realises_both_tasks_and_is_shorter<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> Result<(), TestCaseError> {
+pub fn tp_realises_both_tasks_and_is_shorter<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> super::Outcome {
     let pg = answer_col("projected_gradient", s.projected_gradient(c.j1.as_ref(), &c.v1, c.alpha, &c.w), c.j1.ncols())?;
     let v2 = &c.j2 * &pg;
     let tp = answer_col("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &v2), c.j1.ncols())?;
@@ -75,7 +75,7 @@ pub fn tp_realises_both_tasks_and_is_shorter<S: Redundancy + ?Sized>(s: &S, c: &
 /// `(J₂ P₁)ᵀ e = 0` of `min ‖v₂ − J₂ q̇‖` over `{q̇ : J₁ q̇ = v₁} = q̇_TP + range(P₁)`
 /// (a convex problem, so this characterises the optimum). Among the optima `q̇_TP` has
 /// the minimum norm: `q̇_TP − J₁#v₁ ∈ row(J₂P₁)`.
-pub fn tp_second_task_least_squares<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> Result<(), TestCaseError> {
+pub fn tp_second_task_least_squares<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> super::Outcome {
     let tp = answer_col("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &c.v2), c.j1.ncols())?;
     let tol = Tol::scaled(1e-7, max_abs(c.j1.as_ref()).max(max_abs(c.j2.as_ref())).max(max_abs(c.v2.as_mat())));
     col_close("J₁ q̇_TP (must equal v₁)", &(&c.j1 * &tp), &c.v1, tol)?;
@@ -122,10 +122,10 @@ fn spectral_norm(m: &Mat<f64>) -> Result<f64, TestCaseError> {
 /// is small relative to `σ_max(B)`), `B#` must not invert round-off: `B# B` is an
 /// orthogonal projector of rank `rank B` and `‖B#‖₂ ≤ (1 + 1e-6)/σ_r(B)`, `σ_r` the
 /// smallest singular value above the round-off level.
-pub fn pseudoinverse_of_rank_deficient_product<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> Result<(), TestCaseError> {
+pub fn pseudoinverse_of_rank_deficient_product<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> super::Outcome {
     let (_, b, trusted) = rank_deficient_second_task(c)?;
     let Some(&sigma_r) = trusted.last() else {
-        return Err(TestCaseError::reject("B is zero up to round-off: its scale is not in B alone"));
+        return Err(super::CaseError::Rejected("B is zero up to round-off: its scale is not in B alone".into()));
     };
     let bp = answer("pseudoinverse", s.pseudoinverse(b.as_ref()))?;
     ensure(bp.nrows() == b.ncols() && bp.ncols() == b.nrows(), || format!("B# is {}×{}, expected {}×{}", bp.nrows(), bp.ncols(), b.ncols(), b.nrows()))?;
@@ -141,7 +141,7 @@ pub fn pseudoinverse_of_rank_deficient_product<S: Redundancy + ?Sized>(s: &S, c:
 /// `J_m P_e` has rank 1). With one row of `J₂` a combination of the rows of `J₁` and any
 /// `v₂`: `J₁ q̇_TP = v₁` and `‖q̇_TP‖ ≤ ‖J₁#v₁‖ + ‖v₂ − J₂J₁#v₁‖/σ_r(J₂P₁)` (the bound on
 /// the minimum-norm least-squares correction; just `‖J₁#v₁‖` when `J₂P₁` is round-off).
-pub fn tp_bounded_for_rank_deficient_second_task<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> Result<(), TestCaseError> {
+pub fn tp_bounded_for_rank_deficient_second_task<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> super::Outcome {
     let (j2, _, trusted) = rank_deficient_second_task(c)?;
     let tp = answer_col("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, j2.as_ref(), &c.v2), c.j1.ncols())?;
     let tol = Tol::scaled(1e-7, max_abs(c.j1.as_ref()).max(max_abs(j2.as_ref())).max(max_abs(c.v2.as_mat())));
@@ -158,7 +158,7 @@ pub fn tp_bounded_for_rank_deficient_second_task<S: Redundancy + ?Sized>(s: &S, 
 /// **The pseudoinverse satisfies the four Penrose conditions** (any correct route to it
 /// passes): `A A# A = A`, `A# A A# = A#`, `(A A#)ᵀ = A A#`, `(A# A)ᵀ = A# A`, for `A` of
 /// unambiguous numerical rank (possibly rank deficient).
-pub fn pseudoinverse_penrose<S: Redundancy + ?Sized>(s: &S, a: &Mat<f64>) -> Result<(), TestCaseError> {
+pub fn pseudoinverse_penrose<S: Redundancy + ?Sized>(s: &S, a: &Mat<f64>) -> super::Outcome {
     let p = answer("pseudoinverse", s.pseudoinverse(a.as_ref()))?;
     ensure(p.nrows() == a.ncols() && p.ncols() == a.nrows(), || format!("A# is {}×{}, expected {}×{}", p.nrows(), p.ncols(), a.ncols(), a.nrows()))?;
     let tol = Tol::scaled(1e-7, max_abs(a.as_ref()).max(max_abs(p.as_ref())));
@@ -171,7 +171,7 @@ pub fn pseudoinverse_penrose<S: Redundancy + ?Sized>(s: &S, a: &Mat<f64>) -> Res
 }
 
 /// **PG equals the oracle's** for the same `J, v, α, ∇H` (the PG command is unique).
-pub fn pg_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> Result<(), TestCaseError> {
+pub fn pg_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> super::Outcome {
     let got = answer_col("projected_gradient", s.projected_gradient(c.j.as_ref(), &c.v, c.alpha, &c.grad), c.j.ncols())?;
     let expected = oracle::redundancy::projected_gradient(c.j.as_ref(), &c.v, c.alpha, &c.grad, RankPolicy::default())
         .map_err(|e| TestCaseError::reject(e.to_string()))?
@@ -181,7 +181,7 @@ pub fn pg_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &PgCase) -> Result<()
 
 /// **TP equals the oracle's** for two arbitrary tasks (`J₁` full row rank, `J₂P₁` of
 /// unambiguous rank): the TP command is unique.
-pub fn tp_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> Result<(), TestCaseError> {
+pub fn tp_matches_oracle<S: Redundancy + ?Sized>(s: &S, c: &TpCase) -> super::Outcome {
     let got = answer_col("task_priority", s.task_priority(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &c.v2), c.j1.ncols())?;
     let expected = oracle::redundancy::task_priority_two(c.j1.as_ref(), &c.v1, c.j2.as_ref(), &c.v2, RankPolicy::default())
         .map_err(|e| TestCaseError::reject(e.to_string()))?

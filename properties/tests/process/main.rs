@@ -1,6 +1,7 @@
 //! The process protocol end to end: the oracle served by `midterm serve` scores 100 %; a
 //! child that crashes, hangs or writes garbage is reported, never fatal.
 
+#[path = "../common/schema.rs"]
 mod schema;
 
 use properties::contract::{Redundancy, Unavailable};
@@ -32,7 +33,7 @@ fn the_oracle_over_the_protocol_scores_100_percent() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(text.contains("score 72.0 / 72.0 (100 %)"), "{text}");
 
-    let schema = Schema::load();
+    let schema = Schema::load("protocol.schema.json");
     let mut per_method: BTreeMap<String, usize> = BTreeMap::new();
     let mut methods_by_id: BTreeMap<(usize, u64), String> = BTreeMap::new();
     // Each restart of the child starts ids at 1 again: number the sessions.
@@ -155,7 +156,7 @@ fn assert_json_close(got: &Value, expected: &Value, at: &str) {
 /// sides satisfy the schema.
 #[test]
 fn the_readme_has_one_worked_exchange_per_method_and_they_are_the_oracles() {
-    let schema = Schema::load();
+    let schema = Schema::load("protocol.schema.json");
     let mut shown = Vec::new();
     for (request, reply) in readme_exchanges() {
         let method = request["method"].as_str().unwrap().to_string();
@@ -182,7 +183,7 @@ fn the_readme_has_one_worked_exchange_per_method_and_they_are_the_oracles() {
 /// `result`; the server knows every one (missing params are −32602, not −32601).
 #[test]
 fn the_schema_describes_exactly_the_servers_methods() {
-    let schema = Schema::load();
+    let schema = Schema::load("protocol.schema.json");
     let listed: Vec<&str> = schema.def("request")["properties"]["method"]["enum"].as_array().unwrap().iter().map(|m| m.as_str().unwrap()).collect();
     assert_eq!(listed, METHODS);
     for m in METHODS {
@@ -202,7 +203,7 @@ fn the_schema_describes_exactly_the_servers_methods() {
 /// members, wrong types and malformed replies are rejected, with the path.
 #[test]
 fn the_schema_rejects_malformed_requests_and_replies() {
-    let schema = Schema::load();
+    let schema = Schema::load("protocol.schema.json");
     let (request, _) = readme_exchanges().into_iter().find(|(r, _)| r["method"] == "dynamics.inverse_dynamics").unwrap();
     assert!(schema.errors("request", &request).is_empty());
     let mutate = |f: &dyn Fn(&mut Value)| {

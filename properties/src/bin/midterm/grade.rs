@@ -1,7 +1,10 @@
 //! `midterm grade`: a bundled submission or a child process, graded by every check.
 
-use clap::ValueEnum;
-use std::path::PathBuf;
+use clap::{Args, ValueEnum};
+use properties::config::Seed;
+use properties::grade::{self, Points, Progress, Settings, Shared};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 #[derive(Clone, Copy, ValueEnum)]
 pub enum Bundled {
@@ -13,60 +16,121 @@ pub enum Bundled {
     Independent,
 }
 
-/// What to grade: a bundled submission or a child process.
-pub enum Target {
-    Bundled(Bundled),
-    Process { cmd: String, timeout: f64 },
+/// The options of `midterm grade`.
+#[derive(Args, Default)]
+pub struct GradeArgs {
+    /// Which bundled submission (default: the typical student).
+    #[arg(long, value_enum)]
+    submission: Option<Bundled>,
+    /// Grade a child process speaking the protocol (run by `sh -c`) instead of a bundled
+    /// submission.
+    #[arg(long, conflicts_with = "submission")]
+    cmd: Option<String>,
+    /// Also write Gradescope's results.json here.
+    #[arg(long)]
+    results: Option<PathBuf>,
+    /// RNG seed of the checks, an integer (default: MIDTERM_SEED or 20240424).
+    #[arg(long, conflicts_with = "seed_from")]
+    seed: Option<u64>,
+    /// Derive the seed from this text, e.g. a student id, by the 64-bit FNV-1a hash of its
+    /// UTF-8 bytes (documented in the README): each student gets other cases, and a
+    /// regrade the same ones.
+    #[arg(long, value_name = "ID")]
+    seed_from: Option<String>,
+    /// Points file (default: MIDTERM_POINTS or fixtures/points.toml).
+    #[arg(long)]
+    points: Option<PathBuf>,
+    /// Write an SVG drawing of every failing planar counterexample into this folder.
+    #[arg(long)]
+    figures: Option<PathBuf>,
+    /// Per-request timeout of the child process, in seconds.
+    #[arg(long, default_value_t = 10.0)]
+    timeout: f64,
+    /// Time budget of one check at case scale 1, in seconds (default 20 in process, 300
+    /// with --cmd, where every call is a round trip); multiplied by MIDTERM_CASE_SCALE when
+    /// that exceeds 1.
+    #[arg(long)]
+    budget: Option<f64>,
 }
 
-pub fn grade(target: Target, results: Option<PathBuf>, seed: Option<u64>, points: Option<PathBuf>, figures: Option<PathBuf>, budget: Option<f64>) -> Result<String, String> {
-    use properties::grade::{self, Points, Settings, Shared};
+fn seconds(option: &str, value: f64) -> Result<Duration, String> {
+    if value > 0.0 && value.is_finite() && value <= 1e6 {
+        Ok(Duration::from_secs_f64(value))
+    } else {
+        Err(format!("{option} must be a number of seconds in (0, 1e6], got {value}"))
+    }
+}
+
+/// Fails unless `path` can be written: checked before grading, so that a long run does
+/// not end in an error.
+fn writable_file(path: &Path) -> Result<(), String> {
+    let existed = path.exists();
+    std::fs::OpenOptions::new().append(true).create(true).open(path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    if !existed {
+        let _ = std::fs::remove_file(path);
+    }
+    Ok(())
+}
+
+fn writable_dir(dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let probe = dir.join(".midterm-write-probe");
+    std::fs::write(&probe, b"").map_err(|e| format!("cannot write into {}: {e}", dir.display()))?;
+    let _ = std::fs::remove_file(probe);
+    Ok(())
+}
+
+pub fn grade(args: GradeArgs) -> Result<String, String> {
     use std::io::IsTerminal;
-    let points = match points {
-        Some(p) => Points::read(&p)?,
+    let points = match &args.points {
+        Some(p) => Points::read(p)?,
         None => Points::default_file()?,
     };
-    let mut settings = Settings::default();
-    if let Some(seed) = seed {
-        settings.seed = seed;
+    let mut settings = Settings::from_env()?;
+    if let Some(seed) = args.seed {
+        settings.seed = Seed::number(seed);
     }
-    let budget = budget.unwrap_or(if matches!(target, Target::Process { .. }) { 300.0 } else { 20.0 });
-    if !(budget > 0.0 && budget.is_finite()) {
-        return Err(format!("--budget must be a positive number of seconds, got {budget}"));
+    if let Some(id) = &args.seed_from {
+        settings.seed = Seed::from_id(id)?;
     }
-    settings.time_budget = std::time::Duration::from_secs_f64(budget);
+    let budget = args.budget.unwrap_or(if args.cmd.is_some() { 300.0 } else { 20.0 });
+    settings.time_budget = seconds("--budget", budget)?;
+    if let Some(path) = &args.results {
+        writable_file(path)?;
+    }
+    if let Some(dir) = &args.figures {
+        writable_dir(dir)?;
+    }
     let mut process = None;
-    let (name, sub): (String, Shared) = match target {
-        Target::Bundled(Bundled::Student) => ("typical student".into(), std::sync::Arc::new(properties::submissions::student::TypicalStudent)),
-        Target::Bundled(Bundled::Oracle) => ("oracle".into(), std::sync::Arc::new(properties::submissions::Oracle)),
-        Target::Bundled(Bundled::Independent) => ("independent".into(), std::sync::Arc::new(properties::submissions::Independent)),
-        Target::Process { cmd, timeout } => {
-            if !(timeout > 0.0 && timeout.is_finite()) {
-                return Err(format!("--timeout must be a positive number of seconds, got {timeout}"));
-            }
-            let child = std::sync::Arc::new(properties::process::client::ProcessSubmission::new(&cmd, std::time::Duration::from_secs_f64(timeout))?);
+    let (name, sub): (String, Shared) = match (&args.cmd, args.submission.unwrap_or(Bundled::Student)) {
+        (Some(cmd), _) => {
+            let timeout = seconds("--timeout", args.timeout)?;
+            let child = std::sync::Arc::new(properties::process::client::ProcessSubmission::new(cmd, timeout)?);
             process = Some(child.clone());
             (format!("process `{cmd}`"), child)
         }
+        (None, Bundled::Student) => ("typical student".into(), std::sync::Arc::new(properties::submissions::student::TypicalStudent)),
+        (None, Bundled::Oracle) => ("oracle".into(), std::sync::Arc::new(properties::submissions::Oracle)),
+        (None, Bundled::Independent) => ("independent".into(), std::sync::Arc::new(properties::submissions::Independent)),
     };
     // The submission's panics are reported as results; keep their noise off the terminal.
     std::panic::set_hook(Box::new(|_| {}));
     let interactive = std::io::stderr().is_terminal();
-    let report = grade::grade(&sub, &settings, &points, |done, total, check| {
-        if interactive {
-            eprint!("\r\x1b[2Kgrading: {done}/{total} {check}");
-            if done == total {
-                eprintln!();
-            }
+    let report = grade::grade(&sub, &settings, &points, |progress| match progress {
+        Progress::Started { index, total, check } if interactive => eprint!("\r\x1b[2Kgrading: {index}/{total} {}", check.name),
+        Progress::Finished { index, total, .. } if interactive && index + 1 == total => eprintln!("\r\x1b[2Kgrading: {total}/{total}"),
+        // In a log, one line per finished check.
+        Progress::Finished { index, total, result } if !interactive => {
+            eprintln!("[{}/{total}] {} {} ({:.1} / {:.1}, {:.2} s)", index + 1, result.name, result.status.as_str(), result.points, result.max_points, result.duration.as_secs_f64())
         }
+        _ => {}
     });
     let _ = std::panic::take_hook();
     // A check abandoned past its budget may still hold the child: stop it now.
     if let Some(child) = process {
         child.shutdown();
     }
-    if let Some(dir) = figures {
-        std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    if let Some(dir) = &args.figures {
         for r in report.results.iter() {
             if let Some(svg) = &r.figure {
                 let path = dir.join(format!("{}.svg", r.name));
@@ -74,10 +138,9 @@ pub fn grade(target: Target, results: Option<PathBuf>, seed: Option<u64>, points
             }
         }
     }
-    if let Some(path) = results {
+    if let Some(path) = &args.results {
         let json = serde_json::to_string_pretty(&report.to_gradescope()).expect("report serialises");
-        std::fs::write(&path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        std::fs::write(path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
     Ok(format!("Grading the {name} submission\n\n{}", report.to_table()))
 }
-

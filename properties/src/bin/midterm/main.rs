@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! midterm                          # the main job: grade the bundled typical-student submission
-//! midterm grade [--submission NAME] [--results results.json] [--seed N]
+//! midterm grade [--submission NAME | --cmd CMD] [--results results.json] [--seed N | --seed-from ID]
 //! midterm exam ex1|ex2|ex3|ex4 [--fixture F] [--json] [--variant N] [--svg FILE]
 //! midterm eval < input.json        # M, c, g, τ, J, S, Ṁ of a robot at states (oracle::eval)
 //! ```
@@ -12,7 +12,6 @@ mod exam;
 mod grade;
 
 use exam::Exercise;
-use grade::{Bundled, Target};
 use std::io::Read;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -26,35 +25,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Grade a bundled submission with every check and print the report.
-    Grade {
-        /// Which bundled submission.
-        #[arg(long, value_enum)]
-        submission: Option<Bundled>,
-        /// Also write Gradescope's results.json here.
-        #[arg(long)]
-        results: Option<PathBuf>,
-        /// RNG seed of the checks (default: MIDTERM_SEED or 20240424).
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Points file (default: MIDTERM_POINTS or fixtures/points.toml).
-        #[arg(long)]
-        points: Option<PathBuf>,
-        /// Write an SVG drawing of every failing planar counterexample into this folder.
-        #[arg(long)]
-        figures: Option<PathBuf>,
-        /// Grade a child process speaking the protocol (run by `sh -c`) instead of a bundled
-        /// submission.
-        #[arg(long, conflicts_with = "submission")]
-        cmd: Option<String>,
-        /// Per-request timeout of the child process, in seconds.
-        #[arg(long, default_value_t = 10.0)]
-        timeout: f64,
-        /// Time budget of one check, in seconds (default 20 in process, 300 with --cmd,
-        /// where every call is a round trip).
-        #[arg(long)]
-        budget: Option<f64>,
-    },
+    /// Grade a bundled submission or a child process with every check and print the report.
+    Grade(grade::GradeArgs),
     /// Solve an exercise of the exam from its fixture (or another fixture of the same schema).
     Exam {
         exercise: Exercise,
@@ -83,20 +55,14 @@ enum Command {
 fn run(cli: Cli) -> Result<String, String> {
     oracle::init();
     match cli.command {
-        None => grade::grade(Target::Bundled(Bundled::Student), None, None, None, None, None),
+        None => grade::grade(grade::GradeArgs::default()),
         Some(Command::Eval) => eval(),
         Some(Command::Serve) => {
             let stdin = std::io::stdin();
             properties::process::server::serve(&properties::submissions::Oracle, stdin.lock(), std::io::stdout().lock()).map_err(|e| format!("serve: {e}"))?;
             Ok(String::new())
         }
-        Some(Command::Grade { submission, results, seed, points, figures, cmd, timeout, budget }) => {
-            let target = match cmd {
-                Some(cmd) => Target::Process { cmd, timeout },
-                None => Target::Bundled(submission.unwrap_or(Bundled::Student)),
-            };
-            grade::grade(target, results, seed, points, figures, budget)
-        }
+        Some(Command::Grade(args)) => grade::grade(args),
         Some(Command::Exam { exercise, fixture, json, variant, svg }) => exam::command(exercise, fixture, json, variant, svg),
     }
 }

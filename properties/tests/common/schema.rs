@@ -1,5 +1,6 @@
-//! A validator for the subset of JSON Schema 2020-12 that `fixtures/protocol.schema.json`
-//! uses, so the schema is checked against real traffic.
+//! A validator for the subset of JSON Schema 2020-12 that the schemas in `fixtures/` use
+//! (`protocol.schema.json`, `gradescope-results.schema.json`), so that each is checked
+//! against real traffic and real exports.
 //!
 //! Why not a crate: the full validators (`jsonschema` 0.60, `boon` 0.6) pull in regex,
 //! URL/IDNA and big-number stacks; `jsonschema` alone took 158 s of CPU to build here
@@ -19,8 +20,9 @@ pub struct Schema {
 }
 
 impl Schema {
-    pub fn load() -> Schema {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/protocol.schema.json");
+    /// `fixtures/<file>`, with every keyword checked to be one this validator implements.
+    pub fn load(file: &str) -> Schema {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures").join(file);
         let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let root: Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: not JSON: {e}", path.display()));
         let schema = Schema { root };
