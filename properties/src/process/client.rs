@@ -15,7 +15,7 @@ use oracle::chain::Chain;
 use oracle::clearance::Obstacle;
 use oracle::dynamics::Robot;
 use serde_json::{json, Value};
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{BufReader, Write};
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc::{Receiver, RecvTimeoutError};
 use std::sync::Mutex;
@@ -244,20 +244,20 @@ impl ProcessSubmission {
         std::thread::spawn(move || {
             let mut reader = BufReader::new(child_stderr);
             // A line longer than the cap arrives in pieces: memory stays bounded.
-            while let Some(line) = capped_line(&mut reader, MAX_STDERR_LINE) {
-                log.lock().unwrap_or_else(|p| p.into_inner()).push(line.unwrap_or_else(|piece| piece));
+            while let Ok(Some(line)) = capped_line(&mut reader, MAX_STDERR_LINE) {
+                log.lock().unwrap_or_else(|p| p.into_inner()).push(text(line.unwrap_or_else(|piece| piece)));
             }
             log.lock().unwrap_or_else(|p| p.into_inner()).closed = true;
         });
         let (tx, lines) = std::sync::mpsc::channel();
         std::thread::spawn(move || {
             let mut reader = BufReader::new(stdout);
-            while let Some(line) = capped_line(&mut reader, MAX_REPLY) {
+            while let Ok(Some(line)) = capped_line(&mut reader, MAX_LINE) {
                 // A reply over the cap is not read further: the client sees a non-JSON
                 // line naming the problem, and kills the child.
                 let (line, too_long) = match line {
-                    Ok(l) => (l, false),
-                    Err(_) => (format!("<a reply line longer than {} MiB>", MAX_REPLY >> 20), true),
+                    Ok(l) => (text(l), false),
+                    Err(_) => (format!("<a reply line longer than {} MiB>", MAX_LINE >> 20), true),
                 };
                 if tx.send(line).is_err() || too_long {
                     break;
@@ -384,30 +384,12 @@ impl Drop for ProcessSubmission {
     }
 }
 
-/// The longest reply line read from a child (a 7×7 matrix is about 1 KiB).
-const MAX_REPLY: usize = 16 << 20;
 /// Longer stderr lines are split into pieces of this size.
 const MAX_STDERR_LINE: usize = 64 << 10;
 
-/// The next line of `reader` without its newline: `Ok` if it fits in `cap` bytes, else
-/// `Err` with its first `cap` bytes (the rest is left unread); `None` at end of file or on
-/// a read error. Invalid UTF-8 is replaced, not an error.
-fn capped_line(reader: &mut impl BufRead, cap: usize) -> Option<Result<String, String>> {
-    let mut buf = Vec::new();
-    match reader.take(cap as u64 + 1).read_until(b'\n', &mut buf) {
-        Ok(0) | Err(_) => None,
-        Ok(_) => {
-            let complete = buf.last() == Some(&b'\n');
-            if complete {
-                buf.pop();
-                if buf.last() == Some(&b'\r') {
-                    buf.pop();
-                }
-            }
-            let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
-            Some(if complete || buf.len() <= cap { Ok(text(&buf)) } else { Err(text(&buf[..cap])) })
-        }
-    }
+/// Text of a line from the child (invalid UTF-8 replaced, not an error).
+fn text(bytes: Vec<u8>) -> String {
+    String::from_utf8_lossy(&bytes).into_owned()
 }
 
 /// `line` with the bare tokens `NaN`, `Infinity` and `-Infinity` (outside strings)

@@ -6,6 +6,7 @@ use oracle::chain::Chain;
 use oracle::clearance::Obstacle;
 use oracle::dynamics::Robot;
 use serde_json::{json, Value};
+use std::io::{BufRead, Read};
 
 pub fn mat(m: faer::MatRef<'_, f64>) -> Value {
     Value::Array((0..m.nrows()).map(|i| Value::Array((0..m.ncols()).map(|j| json!(m[(i, j)])).collect())).collect())
@@ -71,4 +72,41 @@ pub fn read_obstacle(v: &Value) -> Result<Obstacle, String> {
     }
     let r = v["radius"].as_f64().ok_or("obstacle.radius: expected a number")?;
     Obstacle::new(oracle::vec3::Vec3([c[0], c[1], c[2]]), r).map_err(|e| e.to_string())
+}
+
+/// The longest line either side reads, a request or a reply (a 7×7 matrix is about 1 KiB).
+pub const MAX_LINE: usize = 16 << 20;
+
+/// The next line of `reader` without its newline (nor a `\r` before it): `Ok` if it fits in
+/// `cap` bytes, else `Err` with its first `cap` bytes (the rest is left unread); `None` at
+/// end of file. The bytes are not checked to be UTF-8.
+pub(crate) fn capped_line(reader: &mut impl BufRead, cap: usize) -> std::io::Result<Option<Result<Vec<u8>, Vec<u8>>>> {
+    let mut line = Vec::new();
+    reader.take(cap as u64).read_until(b'\n', &mut line)?;
+    if line.last() == Some(&b'\n') {
+        line.pop();
+    } else {
+        // No newline within the cap: the line ends here, or goes on.
+        match peek(reader)? {
+            None if line.is_empty() => return Ok(None),
+            None => {}
+            Some(b'\n') => reader.consume(1),
+            Some(_) => return Ok(Some(Err(line))),
+        }
+    }
+    if line.last() == Some(&b'\r') {
+        line.pop();
+    }
+    Ok(Some(Ok(line)))
+}
+
+/// The next byte of `reader`, not consumed; `None` at end of file.
+fn peek(reader: &mut impl BufRead) -> std::io::Result<Option<u8>> {
+    loop {
+        match reader.fill_buf() {
+            Ok(buf) => return Ok(buf.first().copied()),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(e),
+        }
+    }
 }
