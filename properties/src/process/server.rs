@@ -91,34 +91,48 @@ fn dispatch(s: &dyn Submission, method: &str, p: &Value) -> Result<Outcome, Stri
     })
 }
 
-/// Answers one request line.
-pub fn respond(s: &dyn Submission, line: &str) -> Value {
-    let req: Value = match serde_json::from_str(line) {
+/// Answers one request line. JSON text is UTF-8: a line that is not (a Latin-1 `é`, say) is
+/// a parse error like any other invalid JSON.
+pub fn respond(s: &dyn Submission, line: impl AsRef<[u8]>) -> Value {
+    let req: Value = match parse(line.as_ref()) {
         Ok(v) => v,
-        Err(e) => return json!({"jsonrpc": "2.0", "id": null, "error": {"code": -32700, "message": format!("parse error: {e}")}}),
+        Err(why) => return error(Value::Null, -32700, format!("parse error: {why}")),
     };
     let id = req["id"].clone();
     let Some(method) = req["method"].as_str() else {
-        return json!({"jsonrpc": "2.0", "id": id, "error": {"code": -32600, "message": "invalid request: no method"}});
+        return error(id, -32600, "invalid request: no method".into());
     };
-    let error = |code: i64, message: String| json!({"jsonrpc": "2.0", "id": id, "error": {"code": code, "message": message}});
     match dispatch(s, method, &req["params"]) {
-        Err(why) => error(-32602, format!("invalid params: {why}")),
-        Ok(Outcome::UnknownMethod) => error(-32601, format!("method not found: {method}")),
-        Ok(Outcome::Unavailable(Unavailable::NotImplemented)) => error(-32601, format!("not implemented: {method}")),
-        Ok(Outcome::Unavailable(Unavailable::Failed(why))) => error(-32000, why),
+        Err(why) => error(id, -32602, format!("invalid params: {why}")),
+        Ok(Outcome::UnknownMethod) => error(id, -32601, format!("method not found: {method}")),
+        Ok(Outcome::Unavailable(Unavailable::NotImplemented)) => error(id, -32601, format!("not implemented: {method}")),
+        Ok(Outcome::Unavailable(Unavailable::Failed(why))) => error(id, -32000, why),
         Ok(Outcome::Value(v)) => json!({"jsonrpc": "2.0", "id": id, "result": v}),
     }
 }
 
-/// Serves requests from `input` until it closes.
-pub fn serve(s: &dyn Submission, input: impl BufRead, mut output: impl Write) -> std::io::Result<()> {
-    for line in input.lines() {
-        let line = line?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let reply = respond(s, &line);
+fn parse(line: &[u8]) -> Result<Value, String> {
+    let text = std::str::from_utf8(line).map_err(|e| format!("invalid UTF-8 after byte {} (JSON text is UTF-8)", e.valid_up_to()))?;
+    serde_json::from_str(text).map_err(|e| e.to_string())
+}
+
+fn error(id: Value, code: i64, message: String) -> Value {
+    json!({"jsonrpc": "2.0", "id": id, "error": {"code": code, "message": message}})
+}
+
+/// Serves `input` until it closes: each line a request, each reply one line of `output`;
+/// blank lines are skipped. A line longer than [`MAX_LINE`] (16 MiB) gets one −32600
+/// naming the cap, and its rest is discarded unread.
+pub fn serve(s: &dyn Submission, mut input: impl BufRead, mut output: impl Write) -> std::io::Result<()> {
+    while let Some(line) = capped_line(&mut input, MAX_LINE)? {
+        let reply = match line {
+            Ok(line) if line.iter().all(u8::is_ascii_whitespace) => continue,
+            Ok(line) => respond(s, line),
+            Err(_) => {
+                input.skip_until(b'\n')?;
+                error(Value::Null, -32600, format!("invalid request: a line longer than {} MiB (the rest of it was discarded)", MAX_LINE >> 20))
+            }
+        };
         writeln!(output, "{reply}")?;
         output.flush()?;
     }

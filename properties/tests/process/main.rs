@@ -2,6 +2,7 @@
 //! child that crashes, hangs or writes garbage is reported, never fatal.
 
 mod schema;
+mod serve;
 
 use properties::contract::{Redundancy, Unavailable};
 use properties::process::client::ProcessSubmission;

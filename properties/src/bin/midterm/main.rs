@@ -4,6 +4,7 @@
 //! midterm                          # the main job: grade the bundled typical-student submission
 //! midterm grade [--submission NAME] [--results results.json] [--seed N]
 //! midterm exam ex1|ex2|ex3|ex4 [--fixture F] [--json] [--variant N] [--svg FILE]
+//! midterm serve                    # the oracle over the process protocol (JSON-RPC 2.0 lines)
 //! midterm eval < input.json        # M, c, g, τ, J, S, Ṁ of a robot at states (oracle::eval)
 //! ```
 
@@ -113,8 +114,11 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(out) => {
             use std::io::Write;
-            // A closed pipe (`| head`) is not an error of ours.
-            let _ = writeln!(std::io::stdout().lock(), "{out}");
+            // A closed pipe (`| head`) is not an error of ours. Nothing to print (`serve`
+            // wrote its replies) is no blank line either.
+            if !out.is_empty() {
+                let _ = writeln!(std::io::stdout().lock(), "{out}");
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {
