@@ -1,5 +1,17 @@
 //! The server side: answers JSON-RPC 2.0 requests (one per line) with any submission, so
 //! `midterm serve` exposes the oracle over the protocol.
+//!
+//! As the specification (<https://www.jsonrpc.org/specification>) says:
+//! - a line that is not JSON, invalid UTF-8 included, is −32700 (`id: null`);
+//! - a value that is not a Request object (`"jsonrpc": "2.0"`, a string `method`, `params` an
+//!   object or array if present, an `id` that is a string, number or null if present) is
+//!   −32600, with its `id` if valid, else `null`;
+//! - a notification (a Request without an `id` member) gets no reply, whatever its method;
+//! - a batch (an array) is answered with one array of its members' replies, notifications
+//!   left out, and not at all if none is left; `[]` is a single −32600;
+//! - an unknown method is −32601; invalid params are −32602.
+//!
+//! A submission's own failure is −32000; its "not implemented" is −32601.
 
 use super::wire::*;
 use crate::contract::{Answer, Ex2Parameters, Submission, Unavailable};
@@ -29,20 +41,11 @@ fn wrench(v: &Value) -> Result<Option<[f64; 6]>, String> {
     Ok(Some([w[0], w[1], w[2], w[3], w[4], w[5]]))
 }
 
-enum Outcome {
-    Value(Value),
-    Unavailable(Unavailable),
-    UnknownMethod,
+fn out<T>(a: Answer<T>, f: impl FnOnce(T) -> Value) -> Answer<Value> {
+    a.map(f)
 }
 
-fn out<T>(a: Answer<T>, f: impl FnOnce(T) -> Value) -> Outcome {
-    match a {
-        Ok(x) => Outcome::Value(f(x)),
-        Err(u) => Outcome::Unavailable(u),
-    }
-}
-
-fn dispatch(s: &dyn Submission, method: &str, p: &Value) -> Result<Outcome, String> {
+fn dispatch(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>, String> {
     use crate::contract::{Dynamics, EnergyDecrease, Ex2Model, Redundancy};
     let q = || read_vec(&p["q"]).map_err(|e| format!("q: {e}"));
     let dq = || read_vec(&p["dq"]).map_err(|e| format!("dq: {e}"));
@@ -87,28 +90,92 @@ fn dispatch(s: &dyn Submission, method: &str, p: &Value) -> Result<Outcome, Stri
         "energy.energy_decrease_at_rest" => {
             out(EnergyDecrease::energy_decrease_at_rest(s, &robot()?, &q()?, &read_vec(&p["bounds"]).map_err(|e| format!("bounds: {e}"))?), |x| json!(x))
         }
-        _ => Outcome::UnknownMethod,
+        _ => Err(Unavailable::NotImplemented),
     })
 }
 
-/// Answers one request line. JSON text is UTF-8: a line that is not (a Latin-1 `é`, say) is
-/// a parse error like any other invalid JSON.
-pub fn respond(s: &dyn Submission, line: impl AsRef<[u8]>) -> Value {
-    let req: Value = match parse(line.as_ref()) {
-        Ok(v) => v,
-        Err(why) => return error(Value::Null, -32700, format!("parse error: {why}")),
-    };
-    let id = req["id"].clone();
-    let Some(method) = req["method"].as_str() else {
-        return error(id, -32600, "invalid request: no method".into());
-    };
-    match dispatch(s, method, &req["params"]) {
-        Err(why) => error(id, -32602, format!("invalid params: {why}")),
-        Ok(Outcome::UnknownMethod) => error(id, -32601, format!("method not found: {method}")),
-        Ok(Outcome::Unavailable(Unavailable::NotImplemented)) => error(id, -32601, format!("not implemented: {method}")),
-        Ok(Outcome::Unavailable(Unavailable::Failed(why))) => error(id, -32000, why),
-        Ok(Outcome::Value(v)) => json!({"jsonrpc": "2.0", "id": id, "result": v}),
+/// Answers one line: a request, or a batch of them (an array). `None` when nothing may be
+/// sent back: a notification, a batch of notifications only, a blank line. JSON text is
+/// UTF-8: a line that is not (a Latin-1 `é`, say) is a parse error like any other.
+pub fn respond(s: &dyn Submission, line: impl AsRef<[u8]>) -> Option<Value> {
+    let line = line.as_ref();
+    if line.iter().all(u8::is_ascii_whitespace) {
+        return None;
     }
+    match parse(line) {
+        Err(why) => Some(error(Value::Null, -32700, format!("parse error: {why}"))),
+        Ok(Value::Array(batch)) => answer_batch(s, &batch),
+        Ok(request) => answer(s, &request),
+    }
+}
+
+/// A batch: the replies to its members, notifications left out, as one array; no reply if
+/// none is left. The empty batch is a single −32600 (not an array).
+fn answer_batch(s: &dyn Submission, batch: &[Value]) -> Option<Value> {
+    if batch.is_empty() {
+        return Some(error(Value::Null, -32600, "invalid request: an empty batch".into()));
+    }
+    let replies: Vec<Value> = batch.iter().filter_map(|request| answer(s, request)).collect();
+    (!replies.is_empty()).then_some(Value::Array(replies))
+}
+
+/// A valid Request object.
+struct Request<'a> {
+    /// `None` for a notification (no `id` member; `"id": null` is a request).
+    id: Option<&'a Value>,
+    method: &'a str,
+    /// `null` if absent.
+    params: &'a Value,
+}
+
+static NULL: Value = Value::Null;
+
+/// `v` as a Request object, or the −32600 reply it gets: with its `id` if that is valid,
+/// else `id: null`. An invalid object without `id` is no notification, so it is answered.
+fn request(v: &Value) -> Result<Request<'_>, Value> {
+    let invalid = |id: &Value, why: &str| error(id.clone(), -32600, format!("invalid request: {why}"));
+    let Some(object) = v.as_object() else {
+        return Err(invalid(&NULL, "expected an object"));
+    };
+    let id = object.get("id");
+    if id.is_some_and(|id| !(id.is_string() || id.is_number() || id.is_null())) {
+        return Err(invalid(&NULL, "id must be a string, a number or null"));
+    }
+    let reply_id = id.unwrap_or(&NULL);
+    if object.get("jsonrpc").and_then(Value::as_str) != Some("2.0") {
+        return Err(invalid(reply_id, r#"jsonrpc must be "2.0""#));
+    }
+    let Some(method) = object.get("method").and_then(Value::as_str) else {
+        return Err(invalid(reply_id, "method must be a string"));
+    };
+    let params = match object.get("params") {
+        None => &NULL,
+        Some(p) if p.is_object() || p.is_array() => p,
+        Some(_) => return Err(invalid(reply_id, "params must be an object or an array")),
+    };
+    Ok(Request { id, method, params })
+}
+
+/// The reply to one member of a line; `None` for a notification, which is not run either
+/// (every method is a pure function, so there is nothing to do without a reply).
+fn answer(s: &dyn Submission, v: &Value) -> Option<Value> {
+    let Request { id, method, params } = match request(v) {
+        Ok(r) => r,
+        Err(reply) => return Some(reply),
+    };
+    let id = id?.clone();
+    if !super::METHODS.contains(&method) {
+        return Some(error(id, -32601, format!("method not found: {method}")));
+    }
+    if !(params.is_object() || params.is_null()) {
+        return Some(error(id, -32602, "invalid params: params: expected an object (the methods take named parameters)".into()));
+    }
+    Some(match dispatch(s, method, params) {
+        Err(why) => error(id, -32602, format!("invalid params: {why}")),
+        Ok(Err(Unavailable::NotImplemented)) => error(id, -32601, format!("not implemented: {method}")),
+        Ok(Err(Unavailable::Failed(why))) => error(id, -32000, why),
+        Ok(Ok(result)) => json!({"jsonrpc": "2.0", "id": id, "result": result}),
+    })
 }
 
 fn parse(line: &[u8]) -> Result<Value, String> {
@@ -126,15 +193,16 @@ fn error(id: Value, code: i64, message: String) -> Value {
 pub fn serve(s: &dyn Submission, mut input: impl BufRead, mut output: impl Write) -> std::io::Result<()> {
     while let Some(line) = capped_line(&mut input, MAX_LINE)? {
         let reply = match line {
-            Ok(line) if line.iter().all(u8::is_ascii_whitespace) => continue,
             Ok(line) => respond(s, line),
             Err(_) => {
                 input.skip_until(b'\n')?;
-                error(Value::Null, -32600, format!("invalid request: a line longer than {} MiB (the rest of it was discarded)", MAX_LINE >> 20))
+                Some(error(Value::Null, -32600, format!("invalid request: a line longer than {} MiB (the rest of it was discarded)", MAX_LINE >> 20)))
             }
         };
-        writeln!(output, "{reply}")?;
-        output.flush()?;
+        if let Some(reply) = reply {
+            writeln!(output, "{reply}")?;
+            output.flush()?;
+        }
     }
     Ok(())
 }

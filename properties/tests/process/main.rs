@@ -106,10 +106,10 @@ fn a_hanging_child_times_out_and_is_restarted() {
 
 #[test]
 fn an_unknown_method_is_not_implemented() {
-    let reply = properties::process::server::respond(&properties::submissions::Oracle, r#"{"jsonrpc":"2.0","id":7,"method":"ex9.nothing","params":{}}"#);
+    let reply = respond(&Oracle, r#"{"jsonrpc":"2.0","id":7,"method":"ex9.nothing","params":{}}"#).expect("answered");
     assert_eq!(reply["error"]["code"], -32601);
     assert_eq!(reply["id"], 7);
-    let bad = properties::process::server::respond(&properties::submissions::Oracle, r#"{"jsonrpc":"2.0","id":8,"method":"redundancy.pseudoinverse","params":{"j":"nope"}}"#);
+    let bad = respond(&Oracle, r#"{"jsonrpc":"2.0","id":8,"method":"redundancy.pseudoinverse","params":{"j":"nope"}}"#).expect("answered");
     assert_eq!(bad["error"]["code"], -32602);
 }
 
@@ -160,7 +160,7 @@ fn the_readme_has_one_worked_exchange_per_method_and_they_are_the_oracles() {
     let mut shown = Vec::new();
     for (request, reply) in readme_exchanges() {
         let method = request["method"].as_str().unwrap().to_string();
-        let got = respond(&Oracle, &request.to_string());
+        let got = respond(&Oracle, request.to_string()).expect("a request with an id is answered");
         assert_json_close(&got, &reply, &method);
         assert!(schema.errors("response", &reply).is_empty(), "{method}: {:?}", schema.errors("response", &reply));
         if METHODS.contains(&method.as_str()) {
@@ -189,7 +189,7 @@ fn the_schema_describes_exactly_the_servers_methods() {
     for m in METHODS {
         schema.def(&format!("{m}.params"));
         schema.def(&format!("{m}.result"));
-        let reply = respond(&Oracle, &json!({"jsonrpc": "2.0", "id": 1, "method": m, "params": {}}).to_string());
+        let reply = respond(&Oracle, json!({"jsonrpc": "2.0", "id": 1, "method": m, "params": {}}).to_string()).expect("answered");
         assert_eq!(reply["error"]["code"], -32602, "{m}: the server knows the method: {reply}");
     }
     for name in schema.defs().keys() {
