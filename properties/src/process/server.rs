@@ -9,7 +9,8 @@
 //! - a notification (a Request without an `id` member) gets no reply, whatever its method;
 //! - a batch (an array) is answered with one array of its members' replies, notifications
 //!   left out, and not at all if none is left; `[]` is a single −32600;
-//! - an unknown method is −32601; invalid params are −32602.
+//! - an unknown method is −32601; invalid params are −32602, naming the parameter (vector
+//!   lengths are checked against the robot, chain or matrix before the submission runs).
 //!
 //! A submission's own failure is −32000; its "not implemented" is −32601.
 
@@ -18,78 +19,139 @@ use crate::contract::{Answer, Ex2Parameters, Submission, Unavailable};
 use serde_json::{json, Value};
 use std::io::{BufRead, Write};
 
-fn arr2(v: &Value, what: &str) -> Result<[f64; 2], String> {
-    let x = read_vec(v).map_err(|e| format!("{what}: {e}"))?;
-    if x.len() != 2 {
-        return Err(format!("{what}: expected 2 numbers, got {}", x.len()));
-    }
-    Ok([x[0], x[1]])
+/// `p[name]` read by `read`; an error names the parameter.
+fn get<T>(p: &Value, name: &str, read: impl FnOnce(&Value) -> Result<T, String>) -> Result<T, String> {
+    read(&p[name]).map_err(|e| format!("{name}: {e}"))
 }
 
-fn params(p: &Value) -> Result<Ex2Parameters, String> {
-    serde_json::from_value(p["parameters"].clone()).map_err(|e| format!("parameters: {e}"))
+fn number(v: &Value) -> Result<f64, String> {
+    v.as_f64().ok_or_else(|| "expected a number".into())
 }
 
-fn wrench(v: &Value) -> Result<Option<[f64; 6]>, String> {
-    if v.is_null() {
+fn boolean(v: &Value) -> Result<bool, String> {
+    v.as_bool().ok_or_else(|| "expected true or false".into())
+}
+
+fn arr2(p: &Value, name: &str) -> Result<[f64; 2], String> {
+    get(p, name, read_vec)?.try_into().map_err(|x: Vec<f64>| format!("{name}: expected 2 numbers, got {}", x.len()))
+}
+
+fn wrench(p: &Value) -> Result<Option<[f64; 6]>, String> {
+    if p["wrench"].is_null() {
         return Ok(None);
     }
-    let w = read_vec(v)?;
-    if w.len() != 6 {
-        return Err("wrench: expected 6 numbers".into());
-    }
-    Ok(Some([w[0], w[1], w[2], w[3], w[4], w[5]]))
+    get(p, "wrench", read_vec)?.try_into().map(Some).map_err(|w: Vec<f64>| format!("wrench: expected 6 numbers, got {}", w.len()))
 }
 
-fn out<T>(a: Answer<T>, f: impl FnOnce(T) -> Value) -> Answer<Value> {
-    a.map(f)
+fn matrix(m: faer::Mat<f64>) -> Value {
+    mat(m.as_ref())
+}
+
+/// `n` and its unit, singular for one: `count(1, "entries")` is "1 entry".
+fn count(n: usize, unit: &str) -> String {
+    match (n, unit.strip_suffix("ies"), unit.strip_suffix('s')) {
+        (1, Some(stem), _) => format!("1 {stem}y"),
+        (1, None, Some(stem)) => format!("1 {stem}"),
+        _ => format!("{n} {unit}"),
+    }
+}
+
+/// `Ok` if the two sizes agree, else why: `agree(("q", 3, "entries"), ("the robot", 2, "joints"))`
+/// is "q has 3 entries, the robot has 2 joints".
+fn agree((a, m, of_a): (&str, usize, &str), (b, n, of_b): (&str, usize, &str)) -> Result<(), String> {
+    if m == n {
+        return Ok(());
+    }
+    Err(format!("{a} has {}, {b} has {}", count(m, of_a), count(n, of_b)))
+}
+
+/// `p[name]`, a joint vector of `owner` (the robot or the chain), which has `n` joints.
+fn joints(p: &Value, name: &str, owner: &str, n: usize) -> Result<Vec<f64>, String> {
+    let x = get(p, name, read_vec)?;
+    agree((name, x.len(), "entries"), (owner, n, "joints"))?;
+    Ok(x)
 }
 
 fn dispatch(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>, String> {
-    use crate::contract::{Dynamics, EnergyDecrease, Ex2Model, Redundancy};
-    let q = || read_vec(&p["q"]).map_err(|e| format!("q: {e}"));
-    let dq = || read_vec(&p["dq"]).map_err(|e| format!("dq: {e}"));
-    let ddq = || read_vec(&p["ddq"]).map_err(|e| format!("ddq: {e}"));
-    let robot = || read_robot(&p["robot"]);
-    let chain = || read_chain(&p["chain"]);
+    match method {
+        "redundancy.end_effector_position" | "redundancy.end_effector_jacobian" | "redundancy.clearance" => on_chain(s, method, p),
+        "redundancy.pseudoinverse" | "redundancy.projected_gradient" | "redundancy.task_priority" => on_matrices(s, method, p),
+        m if m.starts_with("ex2.") => on_ex2(s, method, p),
+        m if m.starts_with("dynamics.") || m.starts_with("energy.") => on_robot(s, method, p),
+        _ => Ok(Err(Unavailable::NotImplemented)),
+    }
+}
+
+/// The methods on a `chain` at `q`.
+fn on_chain(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>, String> {
+    use crate::contract::Redundancy;
+    let c = read_chain(&p["chain"])?;
+    let q = joints(p, "q", "the chain", c.dof())?;
     Ok(match method {
-        "redundancy.end_effector_position" => out(Redundancy::end_effector_position(s, &chain()?, &q()?), |x| json!(x)),
-        "redundancy.end_effector_jacobian" => out(Redundancy::end_effector_jacobian(s, &chain()?, &q()?), |m| mat(m.as_ref())),
-        "redundancy.pseudoinverse" => out(s.pseudoinverse(read_mat(&p["j"])?.as_ref()), |m| mat(m.as_ref())),
-        "redundancy.projected_gradient" => out(
-            s.projected_gradient(read_mat(&p["j"])?.as_ref(), &read_col(&p["v"])?, p["alpha"].as_f64().ok_or("alpha: expected a number")?, &read_col(&p["grad"])?),
-            |c| col(&c),
-        ),
-        "redundancy.task_priority" => out(s.task_priority(read_mat(&p["j1"])?.as_ref(), &read_col(&p["v1"])?, read_mat(&p["j2"])?.as_ref(), &read_col(&p["v2"])?), |c| col(&c)),
-        "redundancy.clearance" => out(s.clearance(&chain()?, &q()?, &read_obstacle(&p["obstacle"])?), |c| {
-            json!({"clearance": c.clearance, "closest_point": c.closest_point, "gradient": col(&c.gradient)})
-        }),
-        "dynamics.inverse_dynamics" => out(
-            s.inverse_dynamics(&robot()?, &q()?, &dq()?, &ddq()?, p["gravity"].as_bool().ok_or("gravity: expected true or false")?, wrench(&p["wrench"])?),
-            |x| json!(x),
-        ),
-        "dynamics.inertia_matrix" => out(Dynamics::inertia_matrix(s, &robot()?, &q()?), |m| mat(m.as_ref())),
-        "dynamics.velocity_terms" => out(Dynamics::velocity_terms(s, &robot()?, &q()?, &dq()?), |x| json!(x)),
-        "dynamics.gravity_terms" => out(Dynamics::gravity_terms(s, &robot()?, &q()?), |x| json!(x)),
-        "dynamics.factorization" => out(Dynamics::factorization(s, &robot()?, &q()?, &dq()?), |m| mat(m.as_ref())),
-        "dynamics.jacobian" => out(Dynamics::jacobian(s, &robot()?, &q()?), |m| mat(m.as_ref())),
-        "dynamics.energy" => out(Dynamics::energy(s, &robot()?, &q()?, &dq()?), |(t, u)| json!({"kinetic": t, "potential": u})),
-        "ex2.coefficients" => out(s.coefficients(&params(p)?), |x| json!(x)),
-        "ex2.regressor" => out(s.regressor(&params(p)?, arr2(&p["q"], "q")?, arr2(&p["dq"], "dq")?, arr2(&p["ddq"], "ddq")?), |m| mat(m.as_ref())),
-        "ex2.inertia_matrix" => out(Ex2Model::inertia_matrix(s, &params(p)?, arr2(&p["q"], "q")?), |m| mat(m.as_ref())),
-        "ex2.velocity_terms" => out(Ex2Model::velocity_terms(s, &params(p)?, arr2(&p["q"], "q")?, arr2(&p["dq"], "dq")?), |x| json!(x)),
-        "ex2.factorization" => out(Ex2Model::factorization(s, &params(p)?, arr2(&p["q"], "q")?, arr2(&p["dq"], "dq")?), |m| mat(m.as_ref())),
-        "ex2.gravity_terms" => out(Ex2Model::gravity_terms(s, &params(p)?, arr2(&p["q"], "q")?), |x| json!(x)),
-        "ex2.desired_torque" => out(s.desired_torque(&params(p)?, p["t"].as_f64().ok_or("t: expected a number")?), |x| json!(x)),
-        "ex2.equilibria" => out(s.equilibria(&params(p)?), |x| json!(x)),
-        "ex2.balancing" => out(s.balancing(&params(p)?), |x| json!(x)),
-        "ex2.tip_acceleration" => out(s.tip_acceleration(&params(p)?, arr2(&p["q"], "q")?, arr2(&p["force"], "force")?), |x| json!(x)),
-        "energy.fastest_energy_decrease" => {
-            out(EnergyDecrease::fastest_energy_decrease(s, &robot()?, &q()?, &dq()?, &read_vec(&p["bounds"]).map_err(|e| format!("bounds: {e}"))?), |x| json!(x))
+        "redundancy.end_effector_position" => Redundancy::end_effector_position(s, &c, &q).map(|x| json!(x)),
+        "redundancy.end_effector_jacobian" => Redundancy::end_effector_jacobian(s, &c, &q).map(matrix),
+        "redundancy.clearance" => s.clearance(&c, &q, &read_obstacle(&p["obstacle"])?).map(|c| json!({"clearance": c.clearance, "closest_point": c.closest_point, "gradient": col(&c.gradient)})),
+        _ => Err(Unavailable::NotImplemented),
+    })
+}
+
+/// The methods on task Jacobians and velocities, whose sizes must fit together.
+fn on_matrices(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>, String> {
+    Ok(match method {
+        "redundancy.pseudoinverse" => s.pseudoinverse(get(p, "j", read_mat)?.as_ref()).map(matrix),
+        "redundancy.projected_gradient" => {
+            let (j, v, alpha, grad) = (get(p, "j", read_mat)?, get(p, "v", read_col)?, get(p, "alpha", number)?, get(p, "grad", read_col)?);
+            agree(("v", v.nrows(), "entries"), ("j", j.nrows(), "rows"))?;
+            agree(("grad", grad.nrows(), "entries"), ("j", j.ncols(), "columns"))?;
+            s.projected_gradient(j.as_ref(), &v, alpha, &grad).map(|c| col(&c))
         }
-        "energy.energy_decrease_at_rest" => {
-            out(EnergyDecrease::energy_decrease_at_rest(s, &robot()?, &q()?, &read_vec(&p["bounds"]).map_err(|e| format!("bounds: {e}"))?), |x| json!(x))
+        "redundancy.task_priority" => {
+            let (j1, v1, j2, v2) = (get(p, "j1", read_mat)?, get(p, "v1", read_col)?, get(p, "j2", read_mat)?, get(p, "v2", read_col)?);
+            agree(("v1", v1.nrows(), "entries"), ("j1", j1.nrows(), "rows"))?;
+            agree(("j2", j2.ncols(), "columns"), ("j1", j1.ncols(), "columns"))?;
+            agree(("v2", v2.nrows(), "entries"), ("j2", j2.nrows(), "rows"))?;
+            s.task_priority(j1.as_ref(), &v1, j2.as_ref(), &v2).map(|c| col(&c))
         }
+        _ => Err(Unavailable::NotImplemented),
+    })
+}
+
+/// The methods on a `robot` at `q` (`dynamics.*`, `energy.*`).
+fn on_robot(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>, String> {
+    use crate::contract::Dynamics;
+    let r = read_robot(&p["robot"])?;
+    let joints = |name: &str| joints(p, name, "the robot", r.dof());
+    let q = joints("q")?;
+    Ok(match method {
+        "dynamics.inverse_dynamics" => s.inverse_dynamics(&r, &q, &joints("dq")?, &joints("ddq")?, get(p, "gravity", boolean)?, wrench(p)?).map(|x| json!(x)),
+        "dynamics.inertia_matrix" => Dynamics::inertia_matrix(s, &r, &q).map(matrix),
+        "dynamics.velocity_terms" => Dynamics::velocity_terms(s, &r, &q, &joints("dq")?).map(|x| json!(x)),
+        "dynamics.gravity_terms" => Dynamics::gravity_terms(s, &r, &q).map(|x| json!(x)),
+        "dynamics.factorization" => Dynamics::factorization(s, &r, &q, &joints("dq")?).map(matrix),
+        "dynamics.jacobian" => Dynamics::jacobian(s, &r, &q).map(matrix),
+        "dynamics.energy" => Dynamics::energy(s, &r, &q, &joints("dq")?).map(|(t, u)| json!({"kinetic": t, "potential": u})),
+        "energy.fastest_energy_decrease" => s.fastest_energy_decrease(&r, &q, &joints("dq")?, &joints("bounds")?).map(|x| json!(x)),
+        "energy.energy_decrease_at_rest" => s.energy_decrease_at_rest(&r, &q, &joints("bounds")?).map(|x| json!(x)),
+        _ => Err(Unavailable::NotImplemented),
+    })
+}
+
+/// The methods on Exercise 2's `parameters` (a 2R robot: `q`, `dq`, `ddq` of 2 numbers).
+fn on_ex2(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>, String> {
+    use crate::contract::Ex2Model;
+    let e: Ex2Parameters = get(p, "parameters", |v| serde_json::from_value(v.clone()).map_err(|e| e.to_string()))?;
+    let two = |name: &str| arr2(p, name);
+    Ok(match method {
+        "ex2.coefficients" => s.coefficients(&e).map(|x| json!(x)),
+        "ex2.regressor" => s.regressor(&e, two("q")?, two("dq")?, two("ddq")?).map(matrix),
+        "ex2.inertia_matrix" => Ex2Model::inertia_matrix(s, &e, two("q")?).map(matrix),
+        "ex2.velocity_terms" => Ex2Model::velocity_terms(s, &e, two("q")?, two("dq")?).map(|x| json!(x)),
+        "ex2.factorization" => Ex2Model::factorization(s, &e, two("q")?, two("dq")?).map(matrix),
+        "ex2.gravity_terms" => Ex2Model::gravity_terms(s, &e, two("q")?).map(|x| json!(x)),
+        "ex2.desired_torque" => s.desired_torque(&e, get(p, "t", number)?).map(|x| json!(x)),
+        "ex2.equilibria" => s.equilibria(&e).map(|x| json!(x)),
+        "ex2.balancing" => s.balancing(&e).map(|x| json!(x)),
+        "ex2.tip_acceleration" => s.tip_acceleration(&e, two("q")?, two("force")?).map(|x| json!(x)),
         _ => Err(Unavailable::NotImplemented),
     })
 }

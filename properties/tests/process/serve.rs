@@ -156,3 +156,65 @@ fn serve_answers_batches_as_the_specification_says() {
     assert_eq!(replies[3], json!({"jsonrpc": "2.0", "id": 3, "result": [[0.25]]}), "the batch of notifications got none");
 }
 
+/// The README's worked request for `method` (a 2R arm, as a `chain` or a `robot`), with
+/// `params[name] = value` for each change.
+fn readme_request(method: &str, id: u64, changes: &[(&str, Value)]) -> Vec<u8> {
+    let (mut request, _) = super::readme_exchanges().into_iter().find(|(r, _)| r["method"] == method).unwrap();
+    request["id"] = json!(id);
+    for (name, value) in changes {
+        request["params"][*name] = value.clone();
+    }
+    request.to_string().into_bytes()
+}
+
+/// Joint vectors of the wrong length for the robot or chain, and vectors that do not fit
+/// the matrix they go with, are invalid params (−32602), named, before the submission runs.
+#[test]
+fn serve_replies_invalid_params_to_vectors_of_the_wrong_length() {
+    let cases: Vec<(Vec<u8>, &str)> = vec![
+        (readme_request("dynamics.inertia_matrix", 1, &[("q", json!([0.1, 0.2, 0.3]))]), "q has 3 entries, the robot has 2 joints"),
+        (readme_request("dynamics.inverse_dynamics", 2, &[("dq", json!([1.0]))]), "dq has 1 entry, the robot has 2 joints"),
+        (readme_request("dynamics.inverse_dynamics", 3, &[("ddq", json!([]))]), "ddq has 0 entries, the robot has 2 joints"),
+        (readme_request("energy.fastest_energy_decrease", 4, &[("bounds", json!([5]))]), "bounds has 1 entry, the robot has 2 joints"),
+        (readme_request("energy.energy_decrease_at_rest", 5, &[("q", json!([0.3]))]), "q has 1 entry, the robot has 2 joints"),
+        (readme_request("redundancy.end_effector_position", 6, &[("q", json!([0.3, 0.6, 0.9]))]), "q has 3 entries, the chain has 2 joints"),
+        (readme_request("redundancy.clearance", 7, &[("q", json!([0.3]))]), "q has 1 entry, the chain has 2 joints"),
+        (readme_request("redundancy.projected_gradient", 8, &[("v", json!([0, 1, 2]))]), "v has 3 entries, j has 2 rows"),
+        (readme_request("redundancy.projected_gradient", 9, &[("grad", json!([0, 1]))]), "grad has 2 entries, j has 3 columns"),
+        (readme_request("redundancy.task_priority", 10, &[("v1", json!([1, 2]))]), "v1 has 2 entries, j1 has 1 row"),
+        (readme_request("redundancy.task_priority", 11, &[("j2", json!([[1, 0]]))]), "j2 has 2 columns, j1 has 3 columns"),
+        (readme_request("redundancy.task_priority", 12, &[("v2", json!([]))]), "v2 has 0 entries, j2 has 1 row"),
+    ];
+    assert_invalid_params(&cases);
+}
+
+/// Other malformed params are −32602 naming the parameter.
+#[test]
+fn serve_names_the_parameter_in_invalid_params() {
+    let cases: Vec<(Vec<u8>, &str)> = vec![
+        (readme_request("redundancy.pseudoinverse", 1, &[("j", json!("nope"))]), "j: expected a matrix"),
+        (readme_request("redundancy.pseudoinverse", 2, &[("j", json!([[1, 2], [3]]))]), "j: matrix rows of different lengths"),
+        (readme_request("redundancy.projected_gradient", 3, &[("alpha", Value::Null)]), "alpha: expected a number"),
+        (readme_request("redundancy.projected_gradient", 4, &[("v", json!([0, "1"]))]), "v: expected a number"),
+        (readme_request("redundancy.task_priority", 5, &[("j1", json!(1))]), "j1: expected a matrix"),
+        (readme_request("dynamics.inverse_dynamics", 6, &[("wrench", json!([0, "1", 0, 0, 0, 0]))]), "wrench: expected a number"),
+        (readme_request("dynamics.inverse_dynamics", 7, &[("gravity", json!(1))]), "gravity: expected true or false"),
+        (readme_request("dynamics.energy", 8, &[("q", json!({"q": 1}))]), "q: expected an array of numbers"),
+        (readme_request("ex2.regressor", 9, &[("ddq", json!([1, 2, 3]))]), "ddq: expected 2 numbers, got 3"),
+        (readme_request("ex2.desired_torque", 10, &[("t", json!("now"))]), "t: expected a number"),
+        (br#"{"jsonrpc":"2.0","id":11,"method":"redundancy.pseudoinverse","params":[[[1]]]}"#.to_vec(), "params: expected an object"),
+    ];
+    assert_invalid_params(&cases);
+}
+
+/// Each request of `cases` (ids 1, 2, …) is answered −32602 with a message containing its
+/// expected text.
+fn assert_invalid_params(cases: &[(Vec<u8>, &str)]) {
+    let lines: Vec<&[u8]> = cases.iter().map(|(r, _)| r.as_slice()).collect();
+    let replies = serve(&lines);
+    assert_eq!(replies.len(), cases.len(), "{replies:#?}");
+    for ((i, reply), (_, expected)) in replies.iter().enumerate().zip(cases) {
+        assert_eq!(error_code(reply, json!(i + 1)), -32602, "{expected}: {reply}");
+        assert!(message(reply).contains(expected), "expected `{expected}` in {reply}");
+    }
+}
