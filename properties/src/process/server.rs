@@ -32,15 +32,17 @@ fn boolean(v: &Value) -> Result<bool, String> {
     v.as_bool().ok_or_else(|| "expected true or false".into())
 }
 
-fn arr2(p: &Value, name: &str) -> Result<[f64; 2], String> {
-    get(p, name, read_vec)?.try_into().map_err(|x: Vec<f64>| format!("{name}: expected 2 numbers, got {}", x.len()))
+/// `p[name]`, exactly `N` numbers.
+fn numbers<const N: usize>(p: &Value, name: &str) -> Result<[f64; N], String> {
+    get(p, name, read_vec)?.try_into().map_err(|x: Vec<f64>| format!("{name}: expected {N} numbers, got {}", x.len()))
 }
 
+/// `p["wrench"]`: 6 numbers, or `null` for none.
 fn wrench(p: &Value) -> Result<Option<[f64; 6]>, String> {
     if p["wrench"].is_null() {
         return Ok(None);
     }
-    get(p, "wrench", read_vec)?.try_into().map(Some).map_err(|w: Vec<f64>| format!("wrench: expected 6 numbers, got {}", w.len()))
+    numbers(p, "wrench").map(Some)
 }
 
 fn matrix(m: faer::Mat<f64>) -> Value {
@@ -90,7 +92,7 @@ fn on_chain(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>
     Ok(match method {
         "redundancy.end_effector_position" => Redundancy::end_effector_position(s, &c, &q).map(|x| json!(x)),
         "redundancy.end_effector_jacobian" => Redundancy::end_effector_jacobian(s, &c, &q).map(matrix),
-        "redundancy.clearance" => s.clearance(&c, &q, &read_obstacle(&p["obstacle"])?).map(|c| json!({"clearance": c.clearance, "closest_point": c.closest_point, "gradient": col(&c.gradient)})),
+        "redundancy.clearance" => s.clearance(&c, &q, &read_obstacle(&p["obstacle"])?).map(|a| json!({"clearance": a.clearance, "closest_point": a.closest_point, "gradient": col(&a.gradient)})),
         _ => Err(Unavailable::NotImplemented),
     })
 }
@@ -140,7 +142,7 @@ fn on_robot(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>
 fn on_ex2(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>, String> {
     use crate::contract::Ex2Model;
     let e: Ex2Parameters = get(p, "parameters", |v| serde_json::from_value(v.clone()).map_err(|e| e.to_string()))?;
-    let two = |name: &str| arr2(p, name);
+    let two = |name: &str| numbers::<2>(p, name);
     Ok(match method {
         "ex2.coefficients" => s.coefficients(&e).map(|x| json!(x)),
         "ex2.regressor" => s.regressor(&e, two("q")?, two("dq")?, two("ddq")?).map(matrix),

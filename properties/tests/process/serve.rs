@@ -33,6 +33,11 @@ fn pseudoinverse_of(x: f64, id: Value) -> Vec<u8> {
     json!({"jsonrpc": "2.0", "id": id, "method": "redundancy.pseudoinverse", "params": {"j": [[x]]}}).to_string().into_bytes()
 }
 
+/// The reply to `pseudoinverse_of(x, id)`.
+fn inverse(x: f64, id: Value) -> Value {
+    json!({"jsonrpc": "2.0", "id": id, "result": [[1.0 / x]]})
+}
+
 /// The error `code` of `reply`, asserting its `id` (and that it is a valid error response).
 fn error_code(reply: &Value, id: Value) -> i64 {
     let errors = Schema::load().errors("error", reply);
@@ -45,15 +50,20 @@ fn message(reply: &Value) -> &str {
     reply["error"]["message"].as_str().unwrap_or_default()
 }
 
+/// `bad` is answered with one error `code` (`id: null`) whose message mentions `why`, and
+/// the request on the next line is still served.
+fn assert_refused_then_served(bad: &[u8], code: i64, why: &str) {
+    let replies = serve(&[bad, &pseudoinverse_of(4.0, json!(2))]);
+    assert_eq!(replies.len(), 2, "{replies:?}");
+    assert_eq!(error_code(&replies[0], Value::Null), code);
+    assert!(message(&replies[0]).contains(why), "{}", replies[0]);
+    assert_eq!(replies[1], inverse(4.0, json!(2)), "served on");
+}
+
 #[test]
 fn serve_replies_parse_error_to_invalid_utf8_and_keeps_serving() {
     // A Latin-1 é (byte 0xE9) inside a JSON string: not UTF-8, so not JSON.
-    let latin1 = b"{\"jsonrpc\":\"2.0\",\"id\":1,\"method\":\"caf\xE9\",\"params\":{}}";
-    let replies = serve(&[latin1, &pseudoinverse_of(2.0, json!(2))]);
-    assert_eq!(replies.len(), 2, "{replies:?}");
-    assert_eq!(error_code(&replies[0], Value::Null), -32700);
-    assert!(message(&replies[0]).contains("UTF-8"), "{}", replies[0]);
-    assert_eq!(replies[1], json!({"jsonrpc": "2.0", "id": 2, "result": [[0.5]]}));
+    assert_refused_then_served(b"{\"jsonrpc\":\"2.0\",\"id\":1,\"method\":\"caf\xE9\",\"params\":{}}", -32700, "UTF-8");
 }
 
 #[test]
@@ -69,11 +79,7 @@ fn serve_writes_nothing_but_one_line_per_reply() {
 fn serve_rejects_a_line_over_the_cap_and_keeps_serving() {
     let mut long = pseudoinverse_of(2.0, json!(1));
     long.resize(MAX_LINE + 1, b' ');
-    let replies = serve(&[&long, &pseudoinverse_of(4.0, json!(2))]);
-    assert_eq!(replies.len(), 2, "{replies:?}");
-    assert_eq!(error_code(&replies[0], Value::Null), -32600);
-    assert!(message(&replies[0]).contains("16 MiB"), "{}", replies[0]);
-    assert_eq!(replies[1], json!({"jsonrpc": "2.0", "id": 2, "result": [[0.25]]}));
+    assert_refused_then_served(&long, -32600, "16 MiB");
 }
 
 /// A line of exactly the cap (not counting its newline) is still served.
@@ -81,7 +87,7 @@ fn serve_rejects_a_line_over_the_cap_and_keeps_serving() {
 fn serve_answers_a_line_of_exactly_the_cap() {
     let mut line = pseudoinverse_of(2.0, json!(1));
     line.resize(MAX_LINE, b' ');
-    assert_eq!(serve(&[&line]), [json!({"jsonrpc": "2.0", "id": 1, "result": [[0.5]]})]);
+    assert_eq!(serve(&[&line]), [inverse(2.0, json!(1))]);
 }
 
 /// A notification (a request without an `id` member) gets no reply, whatever its method or
@@ -96,7 +102,7 @@ fn serve_does_not_reply_to_notifications() {
         &pseudoinverse_of(2.0, Value::Null),
         &pseudoinverse_of(4.0, json!(1)),
     ]);
-    assert_eq!(replies, [json!({"jsonrpc": "2.0", "id": null, "result": [[0.5]]}), json!({"jsonrpc": "2.0", "id": 1, "result": [[0.25]]})]);
+    assert_eq!(replies, [inverse(2.0, Value::Null), inverse(4.0, json!(1))]);
 }
 
 /// An object that is not a valid Request (no `"jsonrpc": "2.0"`, a method that is not a
@@ -121,8 +127,7 @@ fn serve_replies_invalid_request_to_objects_that_are_not_requests() {
         assert_eq!(error_code(reply, id), -32600, "{reply}");
     }
     assert!(message(&replies[1]).contains("jsonrpc"), "{}", replies[1]);
-    assert_eq!(replies[7]["result"], json!([[0.5]]), "a string id is kept: {}", replies[7]);
-    assert_eq!(replies[7]["id"], "last");
+    assert_eq!(replies[7], inverse(2.0, json!("last")), "a string id is kept");
 }
 
 /// A batch gets one array with the replies to its non-notification members (a non-object
@@ -148,12 +153,12 @@ fn serve_answers_batches_as_the_specification_says() {
     let codes: Vec<i64> = replies[1].as_array().unwrap().iter().map(|r| error_code(r, Value::Null)).collect();
     assert_eq!(codes, [-32600; 3]);
     let mut mixed: Vec<Value> = replies[2].as_array().unwrap().clone();
+    assert_eq!(mixed.len(), 3, "the notification gets no reply: {mixed:?}");
     mixed.sort_by_key(|r| r["id"].as_i64().unwrap_or(i64::MAX));
-    assert_eq!(mixed[0], json!({"jsonrpc": "2.0", "id": 1, "result": [[0.5]]}));
+    assert_eq!(mixed[0], inverse(2.0, json!(1)));
     assert_eq!(error_code(&mixed[1], json!(2)), -32601);
     assert_eq!(error_code(&mixed[2], Value::Null), -32600);
-    assert_eq!(mixed.len(), 3, "the notification gets no reply: {mixed:?}");
-    assert_eq!(replies[3], json!({"jsonrpc": "2.0", "id": 3, "result": [[0.25]]}), "the batch of notifications got none");
+    assert_eq!(replies[3], inverse(4.0, json!(3)), "the batch of notifications got none");
 }
 
 /// The README's worked request for `method` (a 2R arm, as a `chain` or a `robot`), with
