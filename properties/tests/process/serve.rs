@@ -40,7 +40,7 @@ fn inverse(x: f64, id: Value) -> Value {
 
 /// The error `code` of `reply`, asserting its `id` (and that it is a valid error response).
 fn error_code(reply: &Value, id: Value) -> i64 {
-    let errors = Schema::load().errors("error", reply);
+    let errors = Schema::load("protocol.schema.json").errors("error", reply);
     assert!(errors.is_empty(), "not an error response: {errors:?}\n{reply}");
     assert_eq!(reply["id"], id, "{reply}");
     reply["error"]["code"].as_i64().unwrap()
@@ -145,7 +145,7 @@ fn serve_answers_batches_as_the_specification_says() {
     let replies = serve(&[b"[]", b"[1, 2, 3]", mixed.as_bytes(), notifications, &pseudoinverse_of(4.0, json!(3))]);
     assert_eq!(replies.len(), 4, "{replies:#?}");
     assert_eq!(error_code(&replies[0], Value::Null), -32600, "[] is one error, not an array");
-    let schema = Schema::load();
+    let schema = Schema::load("protocol.schema.json");
     for batch in &replies[1..3] {
         let errors = schema.errors("batch_response", batch);
         assert!(errors.is_empty(), "{errors:?}\n{batch}");
