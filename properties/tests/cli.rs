@@ -117,3 +117,23 @@ fn svg_draws_the_exam_figure() {
     let polyline = svg.lines().find(|l| l.starts_with("<polyline")).unwrap();
     assert_eq!(polyline.split("points=\"").nth(1).unwrap().split('"').next().unwrap().split(' ').count(), 4);
 }
+
+/// A failed write of the output (a full disk) exits non-zero with a message on stderr.
+#[test]
+fn a_failed_write_exits_non_zero_with_a_message() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else { return };
+    let out = Command::new(env!("CARGO_BIN_EXE_midterm")).args(["exam", "ex1"]).stdout(full).output().expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.starts_with("error: cannot write the output") && !err.contains("panicked"), "{err}");
+}
+
+/// A closed pipe (`midterm exam ex1 | true`) exits non-zero, quietly.
+#[test]
+fn a_closed_pipe_exits_non_zero() {
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    let out = Command::new(env!("CARGO_BIN_EXE_midterm")).args(["exam", "ex1"]).stdout(writer).stderr(std::process::Stdio::piped()).output().expect("runs");
+    assert!(!out.status.success());
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+}

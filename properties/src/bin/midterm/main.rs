@@ -109,13 +109,22 @@ fn eval() -> Result<String, String> {
     serde_json::to_string_pretty(&out).map_err(|e| format!("cannot write the result: {e}"))
 }
 
+/// Runs the command and writes its output. Every error, a failed write of the output
+/// included (a full disk), is one line on stderr and exit code 2; a closed pipe (`| head`)
+/// exits quietly with 141, the status of a process killed by SIGPIPE.
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(out) => {
             use std::io::Write;
-            // A closed pipe (`| head`) is not an error of ours.
-            let _ = writeln!(std::io::stdout().lock(), "{out}");
-            ExitCode::SUCCESS
+            let mut stdout = std::io::stdout().lock();
+            match writeln!(stdout, "{out}").and_then(|()| stdout.flush()) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(141),
+                Err(e) => {
+                    eprintln!("error: cannot write the output: {e}");
+                    ExitCode::from(2)
+                }
+            }
         }
         Err(e) => {
             eprintln!("error: {e}");
