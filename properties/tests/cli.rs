@@ -118,6 +118,31 @@ fn svg_draws_the_exam_figure() {
     assert_eq!(polyline.split("points=\"").nth(1).unwrap().split('"').next().unwrap().split(' ').count(), 4);
 }
 
+/// Exit 2 with a one-line message naming no NaN or infinity, and no panic.
+fn assert_refused(case: &str, out: &Output) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{case}: exit code; stderr: {err}");
+    assert!(err.starts_with("error: ") && err.trim_end().lines().count() == 1, "{case}: one-line error: {err}");
+    let words: Vec<&str> = err.split(|c: char| !c.is_alphanumeric()).collect();
+    assert!(!err.contains("panicked") && !words.contains(&"NaN") && !words.contains(&"inf"), "{case}: {err}");
+}
+
+/// `--variant N --svg FILE` draws the variant's configuration; `--svg` with another
+/// exercise is refused.
+#[test]
+fn svg_draws_a_variant_s_figure() {
+    let path = std::env::temp_dir().join(format!("midterm-variant-fig-{}.svg", std::process::id()));
+    let _ = std::fs::remove_file(&path);
+    let out = midterm(&["exam", "ex1", "--variant", "7", "--svg", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let svg = std::fs::read_to_string(&path).expect("the figure is written");
+    let _ = std::fs::remove_file(&path);
+    assert!(svg.starts_with("<svg") && svg.contains("P_m"), "{svg}");
+    let out = midterm(&["exam", "ex2", "--variant", "7", "--svg", path.to_str().unwrap()]);
+    assert_refused("ex2 --svg", &out);
+    assert!(!path.exists());
+}
+
 /// A failed write of the output (a full disk) exits non-zero with a message on stderr.
 #[test]
 fn a_failed_write_exits_non_zero_with_a_message() {

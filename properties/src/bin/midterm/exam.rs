@@ -2,7 +2,7 @@
 
 use clap::ValueEnum;
 use oracle::exam::{ex1, ex2, ex3, ex4};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Clone, Copy, ValueEnum)]
 pub enum Exercise {
@@ -28,13 +28,23 @@ fn tidy_toml<T: serde::Serialize>(value: &T) -> Result<String, String> {
     toml::to_string(&table).map_err(|e| e.to_string())
 }
 
-/// A random well-posed variant: its fixture (TOML) and its solution.
-fn variant(exercise: Exercise, seed: u64, json: bool) -> Result<String, String> {
+/// Draws the configuration of an Exercise-1 fixture (the exam's Figure 1) as SVG into `path`.
+fn draw(f: &ex1::Ex1Fixture, path: &Path) -> Result<(), String> {
+    let svg = oracle::exam::figure::ex1_figure(f).map_err(|e| e.to_string())?;
+    std::fs::write(path, svg).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// A random well-posed variant: its fixture (TOML) and its solution; `svg` draws an
+/// Exercise-1 variant.
+fn variant(exercise: Exercise, seed: u64, json: bool, svg: Option<&Path>) -> Result<String, String> {
     use properties::variants;
     let (fixture, answers) = match exercise {
         Exercise::Ex1 => {
             let f = variants::ex1(seed)?;
             let s = ex1::solve(&f).map_err(|e| e.to_string())?;
+            if let Some(path) = svg {
+                draw(&f, path)?;
+            }
             (tidy_toml(&f)?, s.answers())
         }
         Exercise::Ex2 => {
@@ -57,7 +67,7 @@ fn variant(exercise: Exercise, seed: u64, json: bool) -> Result<String, String> 
     })
 }
 
-fn read(path: &std::path::Path) -> Result<String, String> {
+fn read(path: &Path) -> Result<String, String> {
     std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
 }
 
@@ -108,18 +118,19 @@ fn solve(exercise: Exercise, fixture: Option<PathBuf>) -> Result<(String, oracle
 /// `midterm exam EXERCISE`: the solution from a fixture (or a variant), as text or JSON;
 /// `--svg` also draws Exercise 1.
 pub fn command(exercise: Exercise, fixture: Option<PathBuf>, json: bool, variant: Option<u64>, svg: Option<PathBuf>) -> Result<String, String> {
+    if svg.is_some() && !matches!(exercise, Exercise::Ex1) {
+        return Err("--svg draws Exercise 1 only".into());
+    }
     if let Some(seed) = variant {
-        return self::variant(exercise, seed, json);
+        return self::variant(exercise, seed, json, svg.as_deref());
     }
     if let Some(path) = svg {
-        let Exercise::Ex1 = exercise else { return Err("--svg draws Exercise 1 only".into()) };
         let f = match &fixture {
             Some(p) => ex1::Ex1Fixture::from_toml(&p.display().to_string(), &read(p)?),
             None => ex1::Ex1Fixture::exam(),
         }
         .map_err(|e| e.to_string())?;
-        let svg = oracle::exam::figure::ex1_figure(&f).map_err(|e| e.to_string())?;
-        std::fs::write(&path, svg).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        draw(&f, &path)?;
     }
     let (title, answers) = solve(exercise, fixture)?;
     Ok(if json { serde_json::to_string_pretty(&answers.to_json()).expect("answers serialise") } else { format!("{title}\n\n{}", answers.to_text()) })
