@@ -118,6 +118,13 @@ fn svg_draws_the_exam_figure() {
     assert_eq!(polyline.split("points=\"").nth(1).unwrap().split('"').next().unwrap().split(' ').count(), 4);
 }
 
+fn exam_fixture(exercise: &str, text: &str, extra: &[&str]) -> Output {
+    let f = fixture(text);
+    let mut args = vec!["exam", exercise, "--fixture", f.0.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    midterm(&args)
+}
+
 /// Exit 2 with a one-line message naming no NaN or infinity, and no panic.
 fn assert_refused(case: &str, out: &Output) {
     let err = String::from_utf8_lossy(&out.stderr);
@@ -126,6 +133,8 @@ fn assert_refused(case: &str, out: &Output) {
     let words: Vec<&str> = err.split(|c: char| !c.is_alphanumeric()).collect();
     assert!(!err.contains("panicked") && !words.contains(&"NaN") && !words.contains(&"inf"), "{case}: {err}");
 }
+
+const EX2: &str = include_str!("../../fixtures/ex2.toml");
 
 /// `--variant N --svg FILE` draws the variant's configuration; `--svg` with another
 /// exercise is refused.
@@ -161,4 +170,21 @@ fn a_closed_pipe_exits_non_zero() {
     let out = Command::new(env!("CARGO_BIN_EXE_midterm")).args(["exam", "ex1"]).stdout(writer).stderr(std::process::Stdio::piped()).output().expect("runs");
     assert!(!out.status.success());
     assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+}
+
+/// Huge and tiny numbers are printed in exponent notation (not hundreds of digits, not 0.0000).
+#[test]
+fn huge_and_tiny_numbers_print_in_exponent_notation() {
+    for (ve, printed) in [("ve = [0.0, 1e6]", "1.000e6"), ("ve = [0.0, 1e-6]", "1.000e-6")] {
+        let out = exam_fixture("ex1", &EXAM.replace("ve = [0.0, 1.0]", ve), &[]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = String::from_utf8(out.stdout).unwrap();
+        let block: Vec<&str> = text.split("\n\n").find(|b| b.starts_with("ve_check — ")).unwrap().lines().collect();
+        assert_eq!(block[2].trim(), printed, "{ve}: {}", block.join("\n"));
+    }
+    let out = exam_fixture("ex2", &EX2.replace("m1 = 3.0 ", "m1 = 1e5 ").replace("l2 = 0.4 ", "l2 = 10.0 ").replace("m2 = 2.0 ", "m2 = 1e5 "), &[]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let longest = text.split_whitespace().filter(|w| w.parse::<f64>().is_ok()).map(str::len).max().unwrap();
+    assert!(longest <= 12, "a number with {longest} characters:\n{text}");
 }

@@ -110,9 +110,22 @@ impl Answers {
     }
 }
 
+/// Whether `x` is written in exponent notation: `|x| ≥ 1e6` or `0 < |x| < 1e-4`.
+pub fn exponent_notation(x: f64) -> bool {
+    x.is_finite() && x != 0.0 && !(1e-4..1e6).contains(&x.abs())
+}
+
+/// `x` with 4 decimals, or in exponent notation with 4 significant digits
+/// ([`exponent_notation`]): `0.2155`, `1.000e6`, `-1.500e-7`.
+pub fn number(x: f64) -> String {
+    if exponent_notation(x) { format!("{x:.3e}") } else { format!("{x:.4}") }
+}
+
+/// A [`number`] right-aligned in 10 columns, round-off of unit-size data (`|x| < 5e-13`)
+/// written as 0.
 fn fmt(x: f64) -> String {
     let x = if x.abs() < 5e-13 { 0.0 } else { x };
-    format!("{x:>10.4}")
+    format!("{:>10}", number(x))
 }
 
 /// Rounds a float to `digits` significant digits (and `−0` to `0`).

@@ -1,0 +1,30 @@
+//! Writing answers: numbers print in fixed or exponent notation.
+
+use oracle::exam::answers::Answers;
+
+fn text_of(x: f64) -> String {
+    let mut a = Answers::default();
+    a.push("x", "a number", x);
+    a.to_text().lines().nth(1).unwrap().trim().to_string()
+}
+
+/// `|x| ≥ 1e6` and `0 < |x| < 1e-4` print in exponent notation; the rest with 4 decimals;
+/// round-off of unit-size data (`|x| < 5e-13`) prints as 0.
+#[test]
+fn to_text_prints_huge_and_tiny_numbers_in_exponent_notation() {
+    for (x, printed) in [
+        (0.2155, "0.2155"),
+        (-1.6464466, "-1.6464"),
+        (999_999.0, "999999.0000"),
+        (1e6, "1.000e6"),
+        (-2.5e9, "-2.500e9"),
+        (1e300, "1.000e300"),
+        (1.5e-7, "1.500e-7"),
+        (-9.99e-5, "-9.990e-5"),
+        (1e-4, "0.0001"),
+        (4e-13, "0.0000"),
+        (0.0, "0.0000"),
+    ] {
+        assert_eq!(text_of(x), printed, "{x:e}");
+    }
+}
