@@ -134,6 +134,24 @@ fn assert_refused(case: &str, out: &Output) {
     assert!(!err.contains("panicked") && !words.contains(&"NaN") && !words.contains(&"inf"), "{case}: {err}");
 }
 
+/// H < 0 (the exam's arm inside an obstacle of radius 1.5): the text and the JSON flag the
+/// contact and say what PG and TP then mean.
+#[test]
+fn contact_is_flagged_in_text_and_json() {
+    let inside = EXAM.replace("radius = 0.5", "radius = 1.5");
+    let out = exam_fixture("ex1", &inside, &[]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("contact") && text.contains("penetrates the obstacle (H = -0.0858 < 0)") && text.contains("escape"), "{text}");
+    let out = exam_fixture("ex1", &inside, &["--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let flag = v["contact"].as_str().unwrap_or_else(|| panic!("a contact field: {v}"));
+    assert!(flag.contains("penetrates") && flag.contains("away from the centre"), "{flag}");
+    // Clear of the obstacle: no flag.
+    let v: serde_json::Value = serde_json::from_slice(&midterm(&["exam", "ex1", "--json"]).stdout).unwrap();
+    assert!(v.get("contact").is_none());
+}
+
 const EX2: &str = include_str!("../../fixtures/ex2.toml");
 
 /// `--variant N --svg FILE` draws the variant's configuration; `--svg` with another

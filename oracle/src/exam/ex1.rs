@@ -5,8 +5,13 @@
 //! `H = ‖P_m − C‖ − r`. The oracle keeps `∇H` exact ([`crate::clearance`]) and treats the ½
 //! as the exercise's step scaling, the fixture value `gradient_scale`: the PG step is
 //! `α₁ · gradient_scale · ∇H`.
+//!
+//! # Contact
+//! `H ≤ 0` is reported ([`Ex1Solution::contact`], the `contact` answer). `∇H = J_mᵀu` still
+//! points away from the centre through `P_m` and PG and TP stay well defined, but the
+//! clearance task becomes one of escape.
 
-use super::answers::Answers;
+use super::answers::{number, Answers};
 use super::fixture::Angle;
 use crate::chain::Chain;
 use crate::clearance::{clearance, Obstacle};
@@ -119,6 +124,10 @@ pub struct Ex1Solution {
     pub je: Mat<f64>,
     pub jm: Mat<f64>,
     pub clearance: f64,
+    /// The radius `r` (for the contact note).
+    pub radius: f64,
+    /// `H ≤ 0`: the skeleton touches or penetrates the obstacle.
+    pub contact: bool,
     /// Exact `∇H = J_mᵀ (P_m − C)/‖P_m − C‖`.
     pub grad_h: Col<f64>,
     /// The exam's `nablaH = gradient_scale · ∇H`.
@@ -214,6 +223,8 @@ pub fn solve(f: &Ex1Fixture) -> Result<Ex1Solution> {
         om: planar(clr.obstacle_point),
         pm_link: clr.closest.skeleton_link,
         clearance: clr.clearance,
+        radius: f.obstacle.radius,
+        contact: clr.in_contact,
         ve_check_pg: &je * &dq_pg,
         ve_check_a: &je * &dq_tp_a,
         vm_check_a: &jm * &dq_tp_a,
@@ -250,6 +261,22 @@ fn small(x: f64) -> String {
 pub const SAME_TOL: f64 = 1e-9;
 
 impl Ex1Solution {
+    /// The contact note: what `H ≤ 0` means for `∇H`, PG and TP (`None` when `H > 0`).
+    pub fn contact_note(&self) -> Option<String> {
+        if !self.contact {
+            return None;
+        }
+        let h = self.clearance;
+        let (how, relation) = if h < 0.0 { (format!("penetrates the obstacle (H = {} < 0)", number(h)), "<") } else { ("touches the obstacle (H = 0)".to_string(), "=") };
+        Some(format!(
+            "The skeleton {how}: ‖P_m − C‖ = {} {relation} r = {}, and O_m = C + r u is where the ray from the centre C through P_m leaves the obstacle. \
+             ∇H = J_mᵀu still points away from the centre through P_m, so the PG and TP velocities are well defined, but the clearance task is one of escape: \
+             the PG null-space term α₁·gradient_scale·P_e∇H increases H for α₁·gradient_scale > 0 (∇Hᵀ P_e ∇H ≥ 0), while case B's v_m,B = α₂ (P_m − O_m) = α₂ H u points towards the centre for H < 0.",
+            number(h + self.radius),
+            number(self.radius),
+        ))
+    }
+
     /// Item ii): do `q̇_TP` and `q̇_PG` have the same direction, and why — from the numbers.
     pub fn item_ii(&self) -> String {
         let same_a = self.diff_a <= SAME_TOL * self.dq_pg.norm_l2().max(1.0);
@@ -295,6 +322,9 @@ impl Ex1Solution {
         a.push("Je", "end-effector Jacobian (planar rows x, y)", &self.je);
         a.push("Jm", "Jacobian of P_m held on its link", &self.jm);
         a.push("H", "clearance ‖P_m − C‖ − r", self.clearance);
+        if let Some(note) = self.contact_note() {
+            a.push("contact", "H ≤ 0: the skeleton touches or penetrates the obstacle", note);
+        }
         a.push("gradH", "exact gradient J_mᵀ(P_m − C)/‖P_m − C‖", &self.grad_h);
         a.push("nablaH", "exam's scaled gradient gradient_scale·∇H", &self.nabla_h);
         a.push("Je_pinv", "pseudoinverse of J_e", &self.je_pinv);
