@@ -33,6 +33,10 @@ pub enum OracleError {
     /// A decomposition failed to converge.
     #[error("numerical failure in {what}: {why}")]
     Numerical { what: String, why: String },
+    /// A number outside the range in which the computation stays finite and exact to
+    /// round-off (the accepted range is in the message).
+    #[error("{what} = {} is out of range: accepted {range}", short(*value))]
+    OutOfRange { what: String, value: f64, range: String },
     /// A fixture or JSON document could not be read.
     #[error("cannot read {what}: {why}")]
     Parse { what: String, why: String },
@@ -46,6 +50,21 @@ pub fn ensure_finite(what: &str, values: &[f64]) -> Result<()> {
         Some(&value) => Err(OracleError::NonFinite { what: what.to_string(), value }),
         None => Ok(()),
     }
+}
+
+/// `x` as written by a user: `0.5`, `2000`, `1e10`, `-1e-5` (exponent notation as in
+/// [`crate::exam::answers::exponent_notation`]).
+fn short(x: f64) -> String {
+    if crate::exam::answers::exponent_notation(x) { format!("{x:e}") } else { format!("{x}") }
+}
+
+/// Checks `min ≤ |x| ≤ max` for every value (`unit` for the message); `values[i]` is named
+/// `what[i]` when there are several.
+pub fn ensure_range(what: &str, values: &[f64], min: f64, max: f64, unit: &str) -> Result<()> {
+    let Some((i, &value)) = values.iter().enumerate().find(|(_, x)| !(min..=max).contains(&x.abs())) else { return Ok(()) };
+    let what = if values.len() > 1 { format!("{what}[{i}]") } else { what.to_string() };
+    let range = if min > 0.0 { format!("{min:e} ≤ |x| ≤ {max:e} {unit}") } else { format!("|x| ≤ {max:e} {unit}") };
+    Err(OracleError::OutOfRange { what, value, range: range.trim_end().to_string() })
 }
 
 /// Checks a length.

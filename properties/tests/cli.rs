@@ -118,11 +118,128 @@ fn svg_draws_the_exam_figure() {
     assert_eq!(polyline.split("points=\"").nth(1).unwrap().split('"').next().unwrap().split(' ').count(), 4);
 }
 
+// ---------------------------------------------------------------------------------------
+// Helpers reading answers back from the JSON output.
+
 fn exam_fixture(exercise: &str, text: &str, extra: &[&str]) -> Output {
     let f = fixture(text);
     let mut args = vec!["exam", exercise, "--fixture", f.0.to_str().unwrap()];
     args.extend_from_slice(extra);
     midterm(&args)
+}
+
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array().unwrap_or_else(|| panic!("an array: {v}")).iter().map(|x| x.as_f64().unwrap_or_else(|| panic!("a finite number: {x}"))).collect()
+}
+
+fn rows(v: &serde_json::Value) -> Vec<Vec<f64>> {
+    v.as_array().unwrap_or_else(|| panic!("rows: {v}")).iter().map(floats).collect()
+}
+
+fn norm(x: &[f64]) -> f64 {
+    x.iter().fold(0.0f64, |s, v| s.hypot(*v))
+}
+
+fn frobenius(a: &[Vec<f64>]) -> f64 {
+    norm(&a.concat())
+}
+
+fn mul(a: &[Vec<f64>], x: &[f64]) -> Vec<f64> {
+    a.iter().map(|r| r.iter().zip(x).map(|(p, q)| p * q).sum()).collect()
+}
+
+fn mul_t(a: &[Vec<f64>], x: &[f64]) -> Vec<f64> {
+    (0..a[0].len()).map(|j| a.iter().zip(x).map(|(r, q)| r[j] * q).sum()).collect()
+}
+
+fn sub(a: &[f64], b: &[f64]) -> Vec<f64> {
+    a.iter().zip(b).map(|(p, q)| p - q).collect()
+}
+
+fn scale(s: f64, a: &[f64]) -> Vec<f64> {
+    a.iter().map(|x| s * x).collect()
+}
+
+/// `‖got − want‖ ≤ tol` with a message.
+fn near(case: &str, what: &str, got: &[f64], want: &[f64], tol: f64) {
+    let e = norm(&sub(got, want));
+    assert!(e <= tol, "{case}: {what}: ‖{got:?} − {want:?}‖ = {e:e} > {tol:e}");
+}
+
+/// Every number of a JSON document is finite (serde_json writes inf and NaN as null).
+fn assert_all_finite(case: &str, v: &serde_json::Value) {
+    use serde_json::Value as J;
+    match v {
+        J::Null => panic!("{case}: a non-finite number (null) in the output"),
+        J::Number(n) => assert!(n.as_f64().is_some_and(f64::is_finite), "{case}: {n}"),
+        J::Array(a) => a.iter().for_each(|x| assert_all_finite(case, x)),
+        J::Object(o) => o.values().for_each(|x| assert_all_finite(case, x)),
+        _ => {}
+    }
+}
+
+/// Round-off bound of a computed `A x` against its right-hand side `b`.
+fn roundoff(a: &[Vec<f64>], x: &[f64], b: &[f64]) -> f64 {
+    1e-9 * (norm(b) + frobenius(a) * norm(x)) + f64::MIN_POSITIVE
+}
+
+/// Every defining equation of Exercise 1, checked from the JSON answers and the fixture alone:
+/// `H = ‖P_m − C‖ − r`, `∇H = J_mᵀ(P_m − C)/‖P_m − C‖`, `O_m = C + r u`, the PG formula,
+/// `J_e q̇ = v_e` for PG and both TP cases, `J_m q̇_TP,A = v_m`, `v_m,B = α₂(P_m − O_m)`.
+fn assert_ex1_equations(case: &str, fixture: &str, v: &serde_json::Value) {
+    assert_all_finite(case, v);
+    let f: toml::Value = toml::from_str(fixture).unwrap();
+    let num = |x: &toml::Value| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)).unwrap();
+    let (c, ve) = (toml_floats(fixture, "obstacle", "center"), toml_floats(fixture, "task", "ve"));
+    let r = num(&f["obstacle"]["radius"]);
+    let (alpha1, alpha2, gs) = (num(&f["task"]["alpha1"]), num(&f["task"]["alpha2"]), num(&f["task"]["gradient_scale"]));
+    let (pm, om, je, jm) = (floats(&v["pm"]), floats(&v["om"]), rows(&v["Je"]), rows(&v["Jm"]));
+    let d = sub(&pm, &c);
+    let dist = norm(&d);
+    let u = scale(1.0 / dist, &d);
+    let h = v["H"].as_f64().unwrap();
+    assert!((h - (dist - r)).abs() <= 1e-12 * (dist + r), "{case}: H = {h:e}, ‖P_m − C‖ − r = {:e}", dist - r);
+    let grad = floats(&v["gradH"]);
+    near(case, "∇H = J_mᵀu", &grad, &mul_t(&jm, &u), 1e-12 * frobenius(&jm) + f64::MIN_POSITIVE);
+    near(case, "nablaH = gradient_scale·∇H", &floats(&v["nablaH"]), &scale(gs, &grad), 1e-12 * gs.abs() * norm(&grad) + f64::MIN_POSITIVE);
+    near(case, "O_m = C + r u", &om, &c.iter().zip(&u).map(|(c, u)| c + r * u).collect::<Vec<_>>(), 1e-12 * (norm(&c) + r));
+    let (pinv, pe, nabla) = (rows(&v["Je_pinv"]), rows(&v["Pe"]), floats(&v["nablaH"]));
+    let dq_pg = floats(&v["dq_PG"]);
+    let formula: Vec<f64> = mul(&pinv, &ve).iter().zip(mul(&pe, &nabla)).map(|(a, b)| a + alpha1 * b).collect();
+    near(case, "q̇_PG = J_e# v_e + α₁ P_e nablaH", &dq_pg, &formula, 1e-9 * (frobenius(&pinv) * norm(&ve) + alpha1.abs() * frobenius(&pe) * norm(&nabla)) + f64::MIN_POSITIVE);
+    for key in ["dq_PG", "dq_TP_A", "dq_TP_B"] {
+        let dq = floats(&v[key]);
+        near(case, &format!("J_e {key} = v_e"), &mul(&je, &dq), &ve, roundoff(&je, &dq, &ve));
+    }
+    near(case, "ve_check = J_e q̇_PG", &floats(&v["ve_check"]), &mul(&je, &dq_pg), roundoff(&je, &dq_pg, &ve));
+    let vm = floats(&v["vm"]);
+    near(case, "v_m = J_m q̇_PG", &vm, &mul(&jm, &dq_pg), roundoff(&jm, &dq_pg, &vm));
+    let dq_a = floats(&v["dq_TP_A"]);
+    near(case, "J_m q̇_TP,A = v_m", &mul(&jm, &dq_a), &vm, roundoff(&jm, &dq_a, &vm));
+    let vm_b = floats(&v["vm_B"]);
+    let pm_om = sub(&pm, &om);
+    near(case, "v_m,B = α₂(P_m − O_m)", &vm_b, &scale(alpha2, &pm_om), 1e-9 * alpha2.abs() * (dist + r) + f64::MIN_POSITIVE);
+    let dq_b = floats(&v["dq_TP_B"]);
+    near(case, "error_B = v_m,B − J_m q̇_TP,B", &floats(&v["vm_check_error_B"]), &sub(&vm_b, &mul(&jm, &dq_b)), roundoff(&jm, &dq_b, &vm_b));
+}
+
+/// Runs `midterm exam EXERCISE --json` on the fixture `text`: its finite answers, or `None`
+/// after asserting a clean refusal.
+fn answers_or_refusal(case: &str, exercise: &str, text: &str) -> Option<serde_json::Value> {
+    let out = exam_fixture(exercise, text, &["--json"]);
+    if !out.status.success() {
+        assert_refused(case, &out);
+        return None;
+    }
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{case}: {e}"));
+    assert_all_finite(case, &v);
+    Some(v)
+}
+
+/// The numbers `[table] key = [...]` of a fixture.
+fn toml_floats(text: &str, table: &str, key: &str) -> Vec<f64> {
+    let f: toml::Value = toml::from_str(text).unwrap();
+    f[table][key].as_array().unwrap().iter().map(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)).unwrap()).collect()
 }
 
 /// Exit 2 with a one-line message naming no NaN or infinity, and no panic.
@@ -133,6 +250,8 @@ fn assert_refused(case: &str, out: &Output) {
     let words: Vec<&str> = err.split(|c: char| !c.is_alphanumeric()).collect();
     assert!(!err.contains("panicked") && !words.contains(&"NaN") && !words.contains(&"inf"), "{case}: {err}");
 }
+
+// ---------------------------------------------------------------------------------------
 
 /// H < 0 (the exam's arm inside an obstacle of radius 1.5): the text and the JSON flag the
 /// contact and say what PG and TP then mean.
@@ -150,6 +269,65 @@ fn contact_is_flagged_in_text_and_json() {
     // Clear of the obstacle: no flag.
     let v: serde_json::Value = serde_json::from_slice(&midterm(&["exam", "ex1", "--json"]).stdout).unwrap();
     assert!(v.get("contact").is_none());
+}
+
+/// Every Exercise-1 answer printed with exit 0 satisfies its own defining equations, for
+/// fixtures with tiny, huge and overflowing magnitudes in every field; the rest are refused
+/// with a one-line error.
+#[test]
+fn ex1_answers_printed_with_exit_0_satisfy_their_equations_at_extreme_magnitudes() {
+    type Edit = (&'static str, fn(f64) -> String);
+    let edits: [Edit; 12] = [
+        ("link_lengths = [1.0, 1.0, 1.0]", |x| format!("link_lengths = [{x:e}, {x:e}, {x:e}]")),
+        ("link_lengths = [1.0, 1.0, 1.0]", |x| format!("link_lengths = [1.0, {x:e}, 1.0]")),
+        ("center = [0.0, 2.0]", |x| format!("center = [0.0, {x:e}]")),
+        ("center = [0.0, 2.0]", |x| format!("center = [{x:e}, {:e}]", -x)),
+        ("radius = 0.5", |x| format!("radius = {x:e}")),
+        ("ve = [0.0, 1.0]", |x| format!("ve = [0.0, {x:e}]")),
+        ("ve = [0.0, 1.0]", |x| format!("ve = [{x:e}, {:e}]", -x)),
+        ("alpha1 = 1.0", |x| format!("alpha1 = {x:e}")),
+        ("alpha2 = 1.0", |x| format!("alpha2 = {:e}", -x)),
+        ("gradient_scale = 0.5", |x| format!("gradient_scale = {x:e}")),
+        ("gradient_scale = 0.5", |x| format!("gradient_scale = {:e}", -x)),
+        ("q0 = [0.0, \"pi/2\", \"-pi/2\"]", |x| format!("q0 = [{x:e}, \"pi/2\", \"-pi/2\"]")),
+    ];
+    let mut solved = 0;
+    for (find, replace) in edits {
+        for x in [1e-300, 1e-12, 1e-3, 3e-3, 7.0, 1e3, 1e6, 1e7, 1e10, 1e154, 1e155, 1e300] {
+            let text = EXAM.replace(find, &replace(x));
+            let case = replace(x);
+            if let Some(v) = answers_or_refusal(&case, "ex1", &text) {
+                assert_ex1_equations(&case, &text, &v);
+                solved += 1;
+            }
+        }
+    }
+    assert!(solved >= 50, "only {solved} extreme cases solved");
+}
+
+/// The audit's cases: data beyond the accepted ranges is refused with the field and the range.
+#[test]
+fn out_of_range_ex1_data_is_refused_naming_the_field_and_the_range() {
+    for (find, replace, field) in [
+        ("center = [0.0, 2.0]", "center = [0.0, 1e154]", "obstacle.center[1] = 1e154 is out of range: accepted |x| ≤ 1e6 m"),
+        ("radius = 0.5", "radius = 1e10", "obstacle.radius = 1e10 is out of range"),
+        ("gradient_scale = 0.5", "gradient_scale = -1e300", "task.gradient_scale = -1e300 is out of range"),
+        ("link_lengths = [1.0, 1.0, 1.0]", "link_lengths = [1.0, 1e-5, 1.0]", "robot.link_lengths[1] = 1e-5 is out of range: accepted 1e-3 ≤ |x| ≤ 1e3 m"),
+    ] {
+        assert_clear_error(&EXAM.replace(find, replace), field);
+    }
+}
+
+/// A large obstacle (r = 1e6 m) whose centre is 1e-4 m from the skeleton: the closest point
+/// is unique and P_m ≠ C, so the answers exist (once refused as "passes through the centre").
+#[test]
+fn a_large_radius_is_not_mistaken_for_the_centre() {
+    let text = EXAM.replace("radius = 0.5", "radius = 1e6").replace("center = [0.0, 2.0]", "center = [1.5, 1.0001]");
+    let out = exam_fixture("ex1", &text, &["--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_ex1_equations("r = 1e6", &text, &v);
+    near("r = 1e6", "P_m", &floats(&v["pm"]), &[1.5, 1.0], 1e-12);
 }
 
 const EX2: &str = include_str!("../../fixtures/ex2.toml");

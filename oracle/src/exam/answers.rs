@@ -1,5 +1,6 @@
 //! Named answers of an exercise, for printing, JSON and snapshots.
 
+use crate::error::{OracleError, Result};
 use faer::{Col, Mat};
 use serde::Serialize;
 
@@ -59,6 +60,23 @@ impl Answers {
 
     pub fn get(&self, name: &str) -> Option<&Value> {
         self.items.iter().find(|(n, _, _)| n == name).map(|(_, _, v)| v)
+    }
+
+    /// Every number is finite: an overflow or an undefined (NaN) answer is an error naming it.
+    pub fn ensure_finite(&self) -> Result<()> {
+        for (name, _, value) in &self.items {
+            let numbers: Vec<f64> = match value {
+                Value::Scalar(x) => vec![*x],
+                Value::Vector(v) => v.clone(),
+                Value::Matrix(m) => m.concat(),
+                Value::Integer(_) | Value::Bool(_) | Value::Text(_) => Vec::new(),
+            };
+            if let Some(x) = numbers.into_iter().find(|x| !x.is_finite()) {
+                let why = if x.is_nan() { "is undefined (NaN)".to_string() } else { format!("overflows f64 ({x}): the data are too large") };
+                return Err(OracleError::Numerical { what: format!("answer {name}"), why });
+            }
+        }
+        Ok(())
     }
 
     /// A JSON object `{name: value}` in order (matrices as arrays of rows).

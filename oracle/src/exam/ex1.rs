@@ -6,6 +6,13 @@
 //! as the exercise's step scaling, the fixture value `gradient_scale`: the PG step is
 //! `α₁ · gradient_scale · ∇H`.
 //!
+//! # Accepted ranges
+//! Link lengths `1e-3 ≤ l_i ≤ 1e3` m; `|C_x|, |C_y| ≤ 1e6` m, `0 ≤ r ≤ 1e6` m;
+//! `|v_e,k| ≤ 1e6` m/s; `|α₁|, |α₂|, |gradient_scale| ≤ 1e6`. Within them every answer is
+//! finite, the clearance tolerances (relative to the distance) stay below a millimetre, and
+//! [`solve`] certifies `J_e q̇ = v_e` for PG and both TP commands to round-off; outside them
+//! the fixture is refused with [`OracleError::OutOfRange`].
+//!
 //! # Contact
 //! `H ≤ 0` is reported ([`Ex1Solution::contact`], the `contact` answer). `∇H = J_mᵀu` still
 //! points away from the centre through `P_m` and PG and TP stay well defined, but the
@@ -15,7 +22,7 @@ use super::answers::{number, Answers};
 use super::fixture::Angle;
 use crate::chain::Chain;
 use crate::clearance::{clearance, Obstacle};
-use crate::error::{ensure_finite, ensure_len, OracleError, Result};
+use crate::error::{ensure_finite, ensure_len, ensure_range, OracleError, Result};
 use crate::kinematics::{forward_kinematics, jacobian, rows};
 use crate::redundancy::{projected_gradient, pseudoinverse_scaled, task_priority_two, RankPolicy};
 use crate::vec3::Vec3;
@@ -34,16 +41,16 @@ pub struct Ex1Fixture {
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlanarRobot {
-    /// Link lengths `l_1 … l_n` (m).
+    /// Link lengths `l_1 … l_n` (m), each in `[1e-3, 1e3]`.
     pub link_lengths: Vec<f64>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct CircleObstacle {
-    /// Centre `C = (x, y)`.
+    /// Centre `C = (x, y)` (m), `|x|, |y| ≤ 1e6`.
     pub center: Vec<f64>,
-    /// Radius `r`.
+    /// Radius `r` (m), `0 ≤ r ≤ 1e6`.
     pub radius: f64,
 }
 
@@ -52,13 +59,13 @@ pub struct CircleObstacle {
 pub struct Ex1Task {
     /// Configuration `q₀` (rad).
     pub q0: Vec<Angle>,
-    /// Desired end-effector velocity `v_e = (ẋ, ẏ)`.
+    /// Desired end-effector velocity `v_e = (ẋ, ẏ)` (m/s), `|ẋ|, |ẏ| ≤ 1e6`.
     pub ve: Vec<f64>,
-    /// PG step `α₁`.
+    /// PG step `α₁`, `|α₁| ≤ 1e6`.
     pub alpha1: f64,
-    /// Case B gain `α₂` in `v_m,B = α₂ (1 − r/‖P_m − C‖)(P_m − C)`.
+    /// Case B gain `α₂` in `v_m,B = α₂ (1 − r/‖P_m − C‖)(P_m − C)`, `|α₂| ≤ 1e6`.
     pub alpha2: f64,
-    /// Scaling of the exact `∇H` in the PG step (the exam uses ½).
+    /// Scaling of the exact `∇H` in the PG step (the exam uses ½), `|gradient_scale| ≤ 1e6`.
     pub gradient_scale: f64,
 }
 
@@ -106,6 +113,14 @@ impl Ex1Fixture {
         ensure_finite("obstacle.radius", &[self.obstacle.radius])?;
         if self.obstacle.radius < 0.0 {
             return Err(OracleError::Physical { what: "obstacle.radius".into(), why: "negative radius".into() });
+        }
+        // The accepted ranges (module documentation).
+        ensure_range("robot.link_lengths", &self.robot.link_lengths, 1e-3, 1e3, "m")?;
+        ensure_range("obstacle.center", &self.obstacle.center, 0.0, 1e6, "m")?;
+        ensure_range("obstacle.radius", &[self.obstacle.radius], 0.0, 1e6, "m")?;
+        ensure_range("task.ve", &self.task.ve, 0.0, 1e6, "m/s")?;
+        for (what, x) in [("task.alpha1", self.task.alpha1), ("task.alpha2", self.task.alpha2), ("task.gradient_scale", self.task.gradient_scale)] {
+            ensure_range(what, &[x], 0.0, 1e6, "")?;
         }
         Ok(())
     }
@@ -173,6 +188,18 @@ fn cosine(a: &Col<f64>, b: &Col<f64>) -> f64 {
     dot / (a.norm_l2() * b.norm_l2())
 }
 
+/// `J q̇ = v` to round-off of the quantities involved: `‖J q̇ − v‖ ≤ 1e-9 (‖v‖ + ‖J‖_F ‖q̇‖)`,
+/// else [`OracleError::Numerical`] (a command that does not realise its task is never printed).
+fn realises_primary_task(what: &str, j: &Mat<f64>, qdot: &Col<f64>, v: &Col<f64>) -> Result<()> {
+    let residual = (j * qdot - v).norm_l2();
+    let bound = 1e-9 * (v.norm_l2() + crate::redundancy::frobenius(j.as_ref()) * qdot.norm_l2());
+    if residual <= bound {
+        Ok(())
+    } else {
+        Err(OracleError::Numerical { what: what.into(), why: format!("‖J_e q̇ − v_e‖ = {residual:e} exceeds its round-off bound {bound:e}") })
+    }
+}
+
 /// Solves Exercise 1 for the fixture.
 pub fn solve(f: &Ex1Fixture) -> Result<Ex1Solution> {
     f.validate()?;
@@ -181,9 +208,15 @@ pub fn solve(f: &Ex1Fixture) -> Result<Ex1Solution> {
     let q0 = f.q0();
     let frames = forward_kinematics(&chain, &q0)?;
     let c = Vec3([f.obstacle.center[0], f.obstacle.center[1], 0.0]);
-    let obstacle = Obstacle::new(c, f.obstacle.radius)?;
-    let clr = clearance(&chain, &q0, &obstacle)?;
+    let r = f.obstacle.radius;
+    // P_m, its uniqueness and ∇H depend on the centre alone (argmin ‖p − C‖ − r =
+    // argmin ‖p − C‖), so the closest point is sought to C itself: the test "P_m = C" of
+    // `Clearance::direction` then uses the tolerance of the positions, not one that grows
+    // with r. The radius enters as H = ‖P_m − C‖ − r and O_m = C + r u.
+    let clr = clearance(&chain, &q0, &Obstacle::new(c, 0.0)?)?;
+    let u = clr.direction()?;
     let grad_h = clr.gradient(&chain, &q0)?;
+    let h = clr.clearance - r;
     let je = rows(&jacobian(&chain, &q0)?, 0..2);
     let jm = rows(&clr.closest_point_jacobian(&chain, &q0)?, 0..2);
     let nabla_h = &grad_h * faer::Scale(f.task.gradient_scale);
@@ -198,7 +231,7 @@ pub fn solve(f: &Ex1Fixture) -> Result<Ex1Solution> {
 
     let d = clr.closest.position - c;
     let d2 = planar(d);
-    let vm_b = &d2 * faer::Scale(f.task.alpha2 * (1.0 - f.obstacle.radius / d.norm()));
+    let vm_b = &d2 * faer::Scale(f.task.alpha2 * (1.0 - r / d.norm()));
     let tp_b = task_priority_two(je.as_ref(), &ve, jm.as_ref(), &vm_b, policy)?;
     let dq_tp_b = tp_b.qdot.clone();
     let vm_check_b = &jm * &dq_tp_b;
@@ -210,21 +243,25 @@ pub fn solve(f: &Ex1Fixture) -> Result<Ex1Solution> {
     let hyp = &pe_grad - &b_pinv.row_basis * (b_pinv.row_basis.transpose() * &pe_grad);
 
     // Least-squares optimum of task 2 under task 1, from the optimality conditions:
-    // q̇ = J_e# v_e + P_e z, minimise ‖r − B z‖ with r = v_B − J_m J_e# v_e; the optimal
-    // residual is the component of r orthogonal to range(B), i.e. r − U_r U_rᵀ r.
-    let r = &vm_b - &jm * &pg.task_term;
+    // q̇ = J_e# v_e + P_e z, minimise ‖e − B z‖ with e = v_B − J_m J_e# v_e; the optimal
+    // residual is the component of e orthogonal to range(B), i.e. e − U_r U_rᵀ e.
+    let residual = &vm_b - &jm * &pg.task_term;
     let range_b = &b * &b_pinv.matrix; // orthogonal projector onto range(B)
-    let optimal_residual_b = (&r - &range_b * &r).norm_l2();
+    let optimal_residual_b = (&residual - &range_b * &residual).norm_l2();
+
+    for (what, qdot) in [("q̇_PG", &dq_pg), ("q̇_TP,A", &dq_tp_a), ("q̇_TP,B", &dq_tp_b)] {
+        realises_primary_task(what, &je, qdot, &ve)?;
+    }
 
     Ok(Ex1Solution {
         q0: q0.clone(),
         pe: planar(frames[frames.len() - 1].pos),
         pm: planar(clr.closest.position),
-        om: planar(clr.obstacle_point),
+        om: planar(c + u.scale(r)),
         pm_link: clr.closest.skeleton_link,
-        clearance: clr.clearance,
-        radius: f.obstacle.radius,
-        contact: clr.in_contact,
+        clearance: h,
+        radius: r,
+        contact: h <= 0.0,
         ve_check_pg: &je * &dq_pg,
         ve_check_a: &je * &dq_tp_a,
         vm_check_a: &jm * &dq_tp_a,
@@ -252,12 +289,12 @@ pub fn solve(f: &Ex1Fixture) -> Result<Ex1Solution> {
     })
 }
 
-/// `x` in scientific notation, or "0 (round-off)" below `1e-12`.
-fn small(x: f64) -> String {
-    if x.abs() < 1e-12 { "0 (round-off)".into() } else { format!("{x:.3e}") }
+/// `x` in scientific notation, or "0 (round-off)" up to `1e-12 · scale`.
+fn small(x: f64, scale: f64) -> String {
+    if x.abs() <= 1e-12 * scale { "0 (round-off)".into() } else { format!("{x:.3e}") }
 }
 
-/// Tolerance for "equal" in the answers to item ii) (relative to unit-size data).
+/// Relative tolerance for "equal" in the answers to item ii).
 pub const SAME_TOL: f64 = 1e-9;
 
 impl Ex1Solution {
@@ -279,30 +316,31 @@ impl Ex1Solution {
 
     /// Item ii): do `q̇_TP` and `q̇_PG` have the same direction, and why — from the numbers.
     pub fn item_ii(&self) -> String {
-        let same_a = self.diff_a <= SAME_TOL * self.dq_pg.norm_l2().max(1.0);
+        let velocity_scale = self.dq_pg.norm_l2().max(self.dq_tp_a.norm_l2());
+        let same_a = self.diff_a <= SAME_TOL * velocity_scale;
         let parallel_b = self.cos_b >= 1.0 - SAME_TOL;
         let mut s = String::new();
         s.push_str(&format!(
             "Case A (v_m = J_m q̇_PG): ‖q̇_TP,A − q̇_PG‖ = {}, cos∠(q̇_TP,A, q̇_PG) = {:.6}: {}.\n",
-            small(self.diff_a),
+            small(self.diff_a, velocity_scale),
             self.cos_a,
             if same_a { "the same vector, hence the same direction" } else { "different vectors" }
         ));
         s.push_str(&format!(
             "Why: TP returns q̇_PG exactly when P_e ∇H lies in the row space of J_m P_e; here the distance of P_e ∇H from that space is {} (rank J_m P_e = {}). \
              This always holds when ∇H = J_mᵀu is the clearance gradient of P_m itself, since then P_e ∇H = (J_m P_e)ᵀ u; v_m = J_m q̇_PG is realisable together with v_e by construction.\n",
-            small(self.hypothesis_residual), self.rank_jm_pe
+            small(self.hypothesis_residual, self.nabla_h.norm_l2()), self.rank_jm_pe
         ));
         s.push_str(&format!(
-            "Case B (v_m = α₂ (P_m − O_m)): cos∠(q̇_TP,B, q̇_PG) = {:.6}, ‖q̇_TP,B‖ = {:.4} vs ‖q̇_PG‖ = {:.4}: {}. \
-             The second task is not realisable under the first: its residual ‖v_m,B − J_m q̇_TP,B‖ = {:.4} equals the least-squares optimum {:.4} \
+            "Case B (v_m = α₂ (P_m − O_m)): cos∠(q̇_TP,B, q̇_PG) = {:.6}, ‖q̇_TP,B‖ = {} vs ‖q̇_PG‖ = {}: {}. \
+             The second task is not realisable under the first: its residual ‖v_m,B − J_m q̇_TP,B‖ = {} equals the least-squares optimum {} \
              over all q̇ with J_e q̇ = v_e (the two tasks have m₁ + m₂ = {} {} n = {} and J_m P_e has rank {}).",
             self.cos_b,
-            self.dq_tp_b.norm_l2(),
-            self.dq_pg.norm_l2(),
+            number(self.dq_tp_b.norm_l2()),
+            number(self.dq_pg.norm_l2()),
             if parallel_b { "the same direction" } else { "different directions and magnitudes" },
-            self.vm_error_b.norm_l2(),
-            self.optimal_residual_b,
+            number(self.vm_error_b.norm_l2()),
+            number(self.optimal_residual_b),
             self.je.nrows() + self.jm.nrows(),
             if self.je.nrows() + self.jm.nrows() > self.q0.len() { ">" } else { "≤" },
             self.q0.len(),

@@ -60,6 +60,7 @@ fn variant(exercise: Exercise, seed: u64, json: bool, svg: Option<&Path>) -> Res
         }
         Exercise::Ex3 => return Err("variants exist for ex1, ex2 and ex4 (Exercise 3 takes any robot file: --fixture)".into()),
     };
+    answers.ensure_finite().map_err(|e| e.to_string())?;
     Ok(if json {
         serde_json::to_string_pretty(&serde_json::json!({ "seed": seed, "fixture": fixture, "answers": answers.to_json() })).expect("serialises")
     } else {
@@ -133,5 +134,6 @@ pub fn command(exercise: Exercise, fixture: Option<PathBuf>, json: bool, variant
         draw(&f, &path)?;
     }
     let (title, answers) = solve(exercise, fixture)?;
+    answers.ensure_finite().map_err(|e| e.to_string())?;
     Ok(if json { serde_json::to_string_pretty(&answers.to_json()).expect("answers serialise") } else { format!("{title}\n\n{}", answers.to_text()) })
 }
