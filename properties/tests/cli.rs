@@ -332,6 +332,45 @@ fn a_large_radius_is_not_mistaken_for_the_centre() {
 
 const EX2: &str = include_str!("../../fixtures/ex2.toml");
 
+/// Exercise 2 without gravity, with a forearm balanced about joint 2, or with an
+/// overflowing mass names the cause, not "non-finite value in q: NaN" (or an empty list).
+#[test]
+fn ex2_degenerate_or_overflowing_data_names_the_cause() {
+    for (find, replace, needle) in [
+        ("g0 = 9.81 ", "g0 = 0.0 ", "every q is an unforced equilibrium"),
+        ("rc2x = -0.2 ", "rc2x = -0.4 ", "a4 = −m2(l2 + rc2x) = 0"),
+        ("m2 = 2.0 ", "m2 = 1e308 ", "parameters.m2 = 1e308 is out of range"),
+        ("m2 = 2.0 ", "m2 = 1e200 ", "parameters.m2 = 1e200 is out of range"),
+    ] {
+        let out = exam_fixture("ex2", &EX2.replace(find, replace), &[]);
+        assert_refused(replace, &out);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{replace}: {err}");
+    }
+}
+
+/// Exercise 4 at an equilibrium (g(q₀) ≈ 1e-16): the answers say that item ii)'s hypothesis
+/// g(q₀) ≠ 0 fails.
+#[test]
+fn ex4_at_an_equilibrium_flags_the_failed_hypothesis() {
+    // q₂ = 0 and tan q₁ = −a₆/(a₄ + a₅) with the exam's a₄ = −0.4, a₅ = −0.3, a₆ = −0.15.
+    let q1 = (0.15f64 / -0.7).atan();
+    let ex2 = oracle::exam::fixture::fixtures_dir().join("ex2.toml");
+    let text = include_str!("../../fixtures/ex4.toml")
+        .replace("robot = \"ex2.toml\"", &format!("robot = {:?}", ex2.display().to_string()))
+        .replace("[rest]\nq = [0.3, -0.7]", &format!("[rest]\nq = [{q1:?}, 0.0]"));
+    assert!(text.contains(&format!("{q1:?}")));
+    let out = exam_fixture("ex4", &text, &["--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let flag = v["equilibrium"].as_str().unwrap_or_else(|| panic!("an equilibrium flag: {v}"));
+    assert!(flag.contains("hypothesis g(q₀) ≠ 0 fails"), "{flag}");
+    let text_out = String::from_utf8(exam_fixture("ex4", &text, &[]).stdout).unwrap();
+    assert!(text_out.contains("hypothesis g(q₀) ≠ 0 fails"), "{text_out}");
+    let v: serde_json::Value = serde_json::from_slice(&midterm(&["exam", "ex4", "--json"]).stdout).unwrap();
+    assert!(v.get("equilibrium").is_none(), "the exam's q₀ is not an equilibrium");
+}
+
 /// `--variant N --svg FILE` draws the variant's configuration; `--svg` with another
 /// exercise is refused.
 #[test]
@@ -383,4 +422,69 @@ fn huge_and_tiny_numbers_print_in_exponent_notation() {
     let text = String::from_utf8(out.stdout).unwrap();
     let longest = text.split_whitespace().filter(|w| w.parse::<f64>().is_ok()).map(str::len).max().unwrap();
     assert!(longest <= 12, "a number with {longest} characters:\n{text}");
+}
+
+/// Exercises 2 and 4 at extreme magnitudes: every answer printed with exit 0 is finite and
+/// satisfies its defining equations (`Ṁ − 2S` skew, `S q̇ = c`, `Y a = τ`, `M = Mᵀ`, `p = 6`;
+/// `τ_i = −T sign q̇`, `Ė = q̇ᵀτ`, `τ_ii = g(q₀)/2`); the rest are refused with one line.
+#[test]
+fn ex2_and_ex4_answers_printed_with_exit_0_satisfy_their_equations_at_extreme_magnitudes() {
+    let ex4_text = include_str!("../../fixtures/ex4.toml");
+    type Edit = (&'static str, fn(f64) -> String);
+    let edits: [Edit; 7] = [
+        ("m1 = 3.0 ", |x| format!("m1 = {x:e} ")),
+        ("m2 = 2.0 ", |x| format!("m2 = {x:e} ")),
+        ("l2 = 0.4 ", |x| format!("l2 = {x:e} ")),
+        ("g0 = 9.81 ", |x| format!("g0 = {x:e} ")),
+        ("ic2 = [0.004, 0.030, 0.031]", |x| format!("ic2 = [{:e}, {:e}, {:e}]", 0.004 * x, 0.03 * x, 0.031 * x)),
+        ("dq = [0.5, -1.2]", |x| format!("dq = [{x:e}, {:e}]", -x)),
+        ("force = [1.0, 0.5]", |x| format!("force = [{x:e}, 0.5]")),
+    ];
+    let mut solved = 0;
+    for (find, replace) in edits {
+        for x in [1e-300, 1e-6, 1e3, 1e6, 1e10, 1e200, 1e308] {
+            let case = replace(x);
+            let text = EX2.replace(find, &case);
+            assert_ne!(text, EX2, "{case}");
+            let Some(v) = answers_or_refusal(&case, "ex2", &text) else { continue };
+            solved += 1;
+            let (m, s, dm, n) = (rows(&v["M"]), rows(&v["S"]), rows(&v["dM"]), rows(&v["N"]));
+            let dq = toml_floats(&text, "state", "dq");
+            let scale = frobenius(&dm) + 2.0 * frobenius(&s);
+            for i in 0..2 {
+                for j in 0..2 {
+                    assert!((n[i][j] + n[j][i]).abs() <= 1e-9 * scale + f64::MIN_POSITIVE, "{case}: N not skew: {n:?}");
+                    assert!((n[i][j] - (dm[i][j] - 2.0 * s[i][j])).abs() <= 1e-9 * scale + f64::MIN_POSITIVE, "{case}: N ≠ Ṁ − 2S");
+                    assert!((m[i][j] - m[j][i]).abs() <= 1e-12 * frobenius(&m), "{case}: M not symmetric");
+                }
+            }
+            let c = floats(&v["c"]);
+            near(&case, "S q̇ = c", &mul(&s, &dq), &c, roundoff(&s, &dq, &c));
+            let (y, a, tau) = (rows(&v["Y"]), floats(&v["a"]), floats(&v["tau"]));
+            near(&case, "Y a = τ", &mul(&y, &a), &tau, roundoff(&y, &a, &tau));
+            near(&case, "Ya_minus_tau", &floats(&v["Ya_minus_tau"]), &sub(&mul(&y, &a), &tau), roundoff(&y, &a, &tau));
+            assert_eq!(v["p"], 6, "{case}: the exam's six coefficients are a minimal set whenever g0 ≠ 0");
+        }
+        // Exercise 4 on the same parameters (inline), with the same edit of the moving state.
+        for x in [1e-300, 1e-6, 1e3, 1e6, 1e10, 1e200, 1e308] {
+            let case = format!("ex4 {}", replace(x));
+            let params = EX2.replace(find, &replace(x));
+            let Some(start) = params.find("[parameters]") else { continue };
+            let end = params.find("# The state").unwrap();
+            let text = ex4_text.replace("robot = \"ex2.toml\"", "").replace("dq = [0.8, 0.0]", &format!("dq = [{:e}, 0.0]", if find.starts_with("dq") { x } else { 0.8 })) + &params[start..end];
+            let Some(v) = answers_or_refusal(&case, "ex4", &text) else { continue };
+            solved += 1;
+            let (t, tau, g, tau_ii) = (floats(&v["T"]), floats(&v["tau_i"]), floats(&v["g_rest"]), floats(&v["tau_ii"]));
+            let dq = toml_floats(&text, "moving", "dq");
+            for i in 0..2 {
+                let want = if dq[i] == 0.0 { 0.0 } else { -t[i] * dq[i].signum() };
+                assert_eq!(tau[i], want, "{case}: τ_i = −T sign q̇");
+                assert_eq!(tau_ii[i], g[i] / 2.0, "{case}: τ = g/2");
+            }
+            let de = v["dE_i"].as_f64().unwrap();
+            let want: f64 = dq.iter().zip(&tau).map(|(a, b)| a * b).sum();
+            assert!((de - want).abs() <= 1e-12 * want.abs(), "{case}: Ė = q̇ᵀτ");
+        }
+    }
+    assert!(solved >= 40, "only {solved} extreme cases solved");
 }

@@ -8,12 +8,18 @@
 //!
 //! Here every quantity comes from the general machinery: `max_q |g_i|` by a multi-start
 //! ascent on the DH gravity terms, `q̈` by forward dynamics, `Ë = q̈ᵀτ`.
+//!
+//! Hypotheses: every joint carries weight (`max_q |g_i| > 0`, else the bounds vanish: an
+//! error), and item ii) assumes `g(q₀) ≠ 0`. When `‖g(q₀)‖ ≤ 1e-10 · max_i max_q |g_i|`
+//! ([`ex2::GRAVITY_RTOL`]) `q₀` is an equilibrium and the answers say that this hypothesis
+//! fails (the `equilibrium` answer). Accepted ranges: those of Exercise 2 for the robot,
+//! `1 ≤ margin ≤ 1e6`, `|q̇| ≤ 1e6` rad/s.
 
-use super::answers::Answers;
+use super::answers::{number, Answers};
 use super::ex2::{self, closed_form::Ex2Parameters};
 use super::fixture::{parse_toml, Angle};
 use crate::dynamics::{self, Robot};
-use crate::error::{ensure_finite, ensure_len, OracleError, Result};
+use crate::error::{ensure_finite, ensure_len, ensure_range, OracleError, Result};
 use faer::Col;
 use serde::Deserialize;
 use std::f64::consts::PI;
@@ -122,7 +128,9 @@ impl Ex4Fixture {
         ensure_len("moving.q", 2, self.moving_q.len())?;
         ensure_len("moving.dq", 2, self.moving_dq.len())?;
         ensure_len("rest.q", 2, self.rest_q.len())?;
-        ensure_finite("states", &[self.moving_q.clone(), self.moving_dq.clone(), self.rest_q.clone()].concat())
+        ensure_finite("states", &[self.moving_q.clone(), self.moving_dq.clone(), self.rest_q.clone()].concat())?;
+        ensure_range("margin", &[self.margin], 1.0, 1e6, "")?;
+        ensure_range("moving.dq", &self.moving_dq, 0.0, 1e6, "rad/s")
     }
 }
 
@@ -213,6 +221,9 @@ pub struct Ex4Solution {
     pub potential_second_derivative: f64,
     /// `max_i |τ_i|/T_i` for `τ = g/2` (≤ 1/(2·margin)).
     pub feasibility_ratio: f64,
+    /// `‖g(q₀)‖ ≤ GRAVITY_RTOL · max_i max_q |g_i|`: `q₀` is an equilibrium, item ii)'s
+    /// hypothesis `g(q₀) ≠ 0` fails.
+    pub at_equilibrium: bool,
     /// `E(h) − E(0)` by an RK4 simulation from rest with `τ ≡ g(q₀)/2`, and `Ë h²/2`.
     pub simulated_energy_change: f64,
     pub predicted_energy_change: f64,
@@ -223,6 +234,22 @@ pub fn solve(f: &Ex4Fixture) -> Result<Ex4Solution> {
     f.validate()?;
     let robot = ex2::robot(&f.parameters)?;
     let max_abs_gravity = max_abs_gravity(&robot, 12)?;
+    let natural = ex2::gravity_scale(&robot);
+    if let Some(i) = max_abs_gravity.iter().position(|m| *m <= ex2::GRAVITY_RTOL * natural) {
+        return Err(OracleError::Physical {
+            what: "torque bounds".into(),
+            why: format!(
+                "joint {} carries no weight (max_q |g_{}(q)| = {} ≤ {:e} × {}: g0 = 0 or a balanced robot), so its bound T_{} = margin · max_q |g_{}(q)| vanishes; the exercise assumes bounds set by the weight",
+                i + 1,
+                i + 1,
+                number(max_abs_gravity[i]),
+                ex2::GRAVITY_RTOL,
+                number(natural),
+                i + 1,
+                i + 1
+            ),
+        });
+    }
     let bounds: Vec<f64> = max_abs_gravity.iter().map(|m| f.margin * m).collect();
     let bang_bang = fastest_energy_decrease(&f.moving_dq, &bounds)?;
     let energy_rate = f.moving_dq.iter().zip(&bang_bang).map(|(v, t)| v * t).sum();
@@ -237,6 +264,8 @@ pub fn solve(f: &Ex4Fixture) -> Result<Ex4Solution> {
     let m_ddq: Vec<f64> = (0..robot.dof()).map(|i| (0..robot.dof()).map(|j| m[(i, j)] * ddq[j]).sum()).collect();
     let energy_second_derivative = dot(&ddq, &half_gravity);
     let feasibility_ratio = half_gravity.iter().zip(&bounds).map(|(t, b)| t.abs() / b).fold(0.0, f64::max);
+    let gravity_peak = max_abs_gravity.iter().copied().fold(0.0, f64::max);
+    let at_equilibrium = gravity_at_rest.iter().fold(0.0f64, |s, g| s.hypot(*g)) <= ex2::GRAVITY_RTOL * gravity_peak;
 
     let horizon = 1e-2;
     let tau = half_gravity.clone();
@@ -253,6 +282,7 @@ pub fn solve(f: &Ex4Fixture) -> Result<Ex4Solution> {
         kinetic_second_derivative: dot(&ddq, &m_ddq),
         potential_second_derivative: dot(&gravity_at_rest, &ddq),
         feasibility_ratio,
+        at_equilibrium,
         simulated_energy_change: e1 - e0,
         predicted_energy_change: 0.5 * energy_second_derivative * horizon * horizon,
         horizon,
@@ -268,6 +298,23 @@ fn col(v: &[f64]) -> Col<f64> {
 }
 
 impl Ex4Solution {
+    /// Why item ii) does not apply at an equilibrium (`None` when `g(q₀) ≠ 0`); the closing
+    /// remark of the official solution.
+    pub fn equilibrium_note(&self) -> Option<String> {
+        if !self.at_equilibrium {
+            return None;
+        }
+        let g = self.gravity_at_rest.iter().fold(0.0f64, |s, g| s.hypot(*g));
+        let peak = self.max_abs_gravity.iter().copied().fold(0.0, f64::max);
+        Some(format!(
+            "q₀ is an unforced equilibrium: ‖g(q₀)‖ = {g:.3e} ≤ {:e} · max_i max_q |g_i(q)| = {}, so item ii)'s hypothesis g(q₀) ≠ 0 fails. \
+             Then Ë = τᵀM⁻¹τ ≥ 0 for every τ, and τ = g(q₀)/2 ≈ 0 gives Ë ≈ 0: no torque decreases E at second order. \
+             As the solution notes, either U(q₀) is above its minimum and higher time derivatives of E decide, or E(t₀) = U(q₀) is the global minimum of the total energy and cannot decrease.",
+            ex2::GRAVITY_RTOL,
+            number(peak)
+        ))
+    }
+
     pub fn answers(&self) -> Answers {
         let mut a = Answers::default();
         a.push("max_abs_g", "max_q |g_i(q)| (multi-start ascent)", &col(&self.max_abs_gravity));
@@ -275,6 +322,9 @@ impl Ex4Solution {
         a.push("tau_i", "i) τ = −T sign(q̇), 0 for joints at rest", &col(&self.bang_bang));
         a.push("dE_i", "i) Ė = q̇ᵀτ = −Σ T_j |q̇_j|", self.energy_rate);
         a.push("g_rest", "ii) g(q₀)", &col(&self.gravity_at_rest));
+        if let Some(note) = self.equilibrium_note() {
+            a.push("equilibrium", "ii) q₀ is an equilibrium: the hypothesis g(q₀) ≠ 0 fails", note);
+        }
         a.push("tau_ii", "ii) τ = g(q₀)/2", &col(&self.half_gravity));
         a.push("ddq_ii", "ii) q̈ = M⁻¹(τ − g)", &col(&self.acceleration_at_rest));
         a.push("ddE_ii", "ii) Ë = q̈ᵀτ = −¼ gᵀM⁻¹g", self.energy_second_derivative);

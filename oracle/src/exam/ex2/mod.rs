@@ -4,15 +4,24 @@
 //! by automatic differentiation, numerical base parameters, a root search for the
 //! equilibria, forward dynamics for the tip acceleration). The official closed forms live
 //! in [`closed_form`] and are checked against these answers by the tests.
+//!
+//! # Accepted ranges
+//! `|l₁|, |l₂|, |r_c|, |r_c2x| ≤ 1e3` m, `1e-2 ≤ |g₀| ≤ 1e3` m/s² (or `g₀ = 0`, which
+//! item iv) refuses), `m₁, m₂ ≤ 1e6` kg, inertia entries `≤ 1e9` kg m²; `|q̇|, |q̈| ≤ 1e6`,
+//! `|t| ≤ 1e6` s, `|F| ≤ 1e9` N. Beyond them a fixture is refused with
+//! [`OracleError::OutOfRange`]: products such as `m₂ l₂²` would overflow, and a weaker
+//! gravity miscounts the base parameters. Item iv) assumes isolated equilibria: with `g(q) ≡ 0`
+//! (`g₀ = 0`, or every centre of mass on the joint axes) or `g₂ ≡ 0` (`a₄ = 0`) the
+//! equilibria form continua and [`equilibria`] says so.
 
 pub mod closed_form;
 pub mod official;
 
-use super::answers::Answers;
+use super::answers::{number, Answers};
 use super::fixture::{parse_toml, Angle};
 use crate::chain::{Chain, DhLink};
 use crate::dynamics::{self, Gravity, RigidBody, Robot};
-use crate::error::{ensure_finite, ensure_len, OracleError, Result};
+use crate::error::{ensure_finite, ensure_len, ensure_range, OracleError, Result};
 use crate::kinematics::{jacobian, rows};
 use crate::regressor::{base_parameters, BaseParameterOptions};
 use closed_form::{coefficients, Ex2Parameters, Family};
@@ -80,7 +89,10 @@ impl Ex2Fixture {
         ensure_len("tip_force.q", 2, self.tip_force.q.len())?;
         ensure_len("tip_force.force", 2, self.tip_force.force.len())?;
         ensure_finite("tip_force", &[angles(&self.tip_force.q), self.tip_force.force.clone()].concat())?;
-        Ok(())
+        ensure_range("state.dq", &self.state.dq, 0.0, 1e6, "rad/s")?;
+        ensure_range("state.ddq", &self.state.ddq, 0.0, 1e6, "rad/s²")?;
+        ensure_range("trajectory.times", &angles(&self.trajectory.times), 0.0, 1e6, "s")?;
+        ensure_range("tip_force.force", &self.tip_force.force, 0.0, 1e9, "N")
     }
 }
 
@@ -89,9 +101,27 @@ pub fn chain(p: &Ex2Parameters) -> Result<Chain> {
     Chain::new(vec![DhLink::revolute(-PI / 2.0, 0.0, p.l1, 0.0), DhLink::revolute(0.0, p.l2, 0.0, 0.0)])
 }
 
-/// The robot of Exercise 2 as a general DH robot (strictly validated inertias).
+/// The robot of Exercise 2 as a general DH robot (strictly validated inertias, parameters in
+/// the accepted ranges of the module documentation).
 pub fn robot(p: &Ex2Parameters) -> Result<Robot> {
     ensure_finite("parameters", &[p.l1, p.l2, p.g0, p.m1, p.m2, p.rc2x])?;
+    for (what, x, max, unit) in [
+        ("parameters.l1", p.l1, 1e3, "m"),
+        ("parameters.l2", p.l2, 1e3, "m"),
+        ("parameters.rc2x", p.rc2x, 1e3, "m"),
+        ("parameters.m1", p.m1, 1e6, "kg"),
+        ("parameters.m2", p.m2, 1e6, "kg"),
+    ] {
+        ensure_range(what, &[x], 0.0, max, unit)?;
+    }
+    if p.g0 != 0.0 {
+        // Below 1e-2 the gravity columns of the regressor drown in round-off of the inertial
+        // ones and the numerical count of base parameters is wrong (g₀ = 0: see `equilibria`).
+        ensure_range("parameters.g0", &[p.g0], 1e-2, 1e3, "m/s²")?;
+    }
+    ensure_range("parameters.rc1", &p.rc1, 0.0, 1e3, "m")?;
+    ensure_range("parameters.ic1", &p.ic1.concat(), 0.0, 1e9, "kg m²")?;
+    ensure_range("parameters.ic2", &p.ic2, 0.0, 1e9, "kg m²")?;
     let ic2 = p.ic2;
     let bodies = vec![
         RigidBody { mass: p.m1, com: p.rc1, inertia: p.ic1 },
@@ -109,29 +139,67 @@ pub struct Equilibrium {
     pub residual: f64,
 }
 
+/// A gravity term at most this fraction of [`gravity_scale`] is round-off: zero.
+pub const GRAVITY_RTOL: f64 = 1e-10;
+
+/// The size the gravity terms would have without cancellation,
+/// `‖g‖ Σ_i m_i (‖ⁱr_ci‖ + Σ_{j≤i} (|a_j| + |d_j|))`: a bound on every `|g_i(q)|` of a
+/// revolute chain, the scale against which `g ≡ 0` is recognised.
+pub fn gravity_scale(robot: &Robot) -> f64 {
+    let g = robot.gravity().iter().fold(0.0f64, |s, x| s.hypot(*x));
+    let mut reach = 0.0;
+    let mut total = 0.0;
+    for (link, body) in robot.chain().links().iter().zip(robot.bodies()) {
+        reach += link.a.abs() + link.d.abs();
+        total += body.mass * (body.com.iter().fold(0.0f64, |s, x| s.hypot(*x)) + reach);
+    }
+    g * total
+}
+
 /// All solutions of `g(q) = 0` in `(−π, π]²` by Newton's method (exact `∂g/∂q` by AD)
 /// started from a `grid × grid` lattice, deduplicated modulo 2π. Each root is classified
-/// into the exam's families by which factor of `g₂` vanishes.
+/// into the exam's families by which factor of `g₂` vanishes. A gravity component that
+/// vanishes identically (within [`GRAVITY_RTOL`] of [`gravity_scale`] on a 16×16 grid)
+/// makes the equilibria continua, not points: an error naming the cause.
 pub fn equilibria(robot: &Robot, grid: usize) -> Result<Vec<Equilibrium>> {
     use closed_form::wrap;
-    let scale = {
-        let mut s: f64 = 0.0;
-        for i in 0..16 {
-            for j in 0..16 {
-                let q = [-PI + i as f64 * PI / 8.0, -PI + j as f64 * PI / 8.0];
-                s = dynamics::gravity_terms(robot, &q)?.iter().fold(s, |s, x| s.max(x.abs()));
+    let mut peak = [0.0f64; 2];
+    for i in 0..16 {
+        for j in 0..16 {
+            let q = [-PI + i as f64 * PI / 8.0, -PI + j as f64 * PI / 8.0];
+            for (p, g) in peak.iter_mut().zip(dynamics::gravity_terms(robot, &q)?) {
+                *p = p.max(g.abs());
             }
         }
-        s.max(f64::MIN_POSITIVE)
-    };
+    }
+    let degenerate = |why: String| Err(OracleError::Physical { what: "parameters".into(), why });
+    let natural = gravity_scale(robot);
+    let zero = GRAVITY_RTOL * natural;
+    if robot.gravity() == [0.0; 3] {
+        return degenerate("the gravity vector is zero (g0 = 0): g(q) ≡ 0 and every q is an unforced equilibrium; item iv) assumes g0 ≠ 0".into());
+    }
+    if peak.iter().all(|p| *p <= zero) {
+        return degenerate(format!(
+            "g(q) ≡ 0 (max |g_i| = {} ≤ {GRAVITY_RTOL:e} × {}: every centre of mass on the joint axes, a4 = a5 = a6 = 0): every q is an unforced equilibrium; item iv) assumes a4, a5, a6 not all zero",
+            number(peak[0].max(peak[1])),
+            number(natural)
+        ));
+    }
+    if let Some(k) = peak.iter().position(|p| *p <= zero) {
+        let (cause, assumption) = if k == 1 { (" (a4 = −m2(l2 + rc2x) = 0: the centre of mass of link 2 on the axis of joint 2)", "; item iv) assumes a4 ≠ 0") } else { ("", "") };
+        return degenerate(format!("g_{}(q) ≡ 0{cause}: the equilibria are the curves g_{}(q) = 0, continua rather than isolated points{assumption}", k + 1, 2 - k));
+    }
+    let scale = peak[0].max(peak[1]);
     let mut roots: Vec<[f64; 2]> = Vec::new();
     for i in 0..grid {
         for j in 0..grid {
             let mut q = [-PI + (i as f64 + 0.5) * 2.0 * PI / grid as f64, -PI + (j as f64 + 0.5) * 2.0 * PI / grid as f64];
             for _ in 0..50 {
+                // g and ∂g/∂q in units of `scale`, so that det neither overflows nor underflows.
                 let (g, dg) = dynamics::gravity_jacobian(robot, &q)?;
+                let (g, dg) = ([g[0] / scale, g[1] / scale], &dg * faer::Scale(1.0 / scale));
                 let det = dg[(0, 0)] * dg[(1, 1)] - dg[(0, 1)] * dg[(1, 0)];
-                if det.abs() < 1e-14 * scale * scale {
+                if det.is_nan() || det.abs() < 1e-14 {
                     break;
                 }
                 let step = [(dg[(1, 1)] * g[0] - dg[(0, 1)] * g[1]) / det, (-dg[(1, 0)] * g[0] + dg[(0, 0)] * g[1]) / det];
