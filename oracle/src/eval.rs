@@ -55,17 +55,90 @@ use crate::spec::{LinkSpec, RobotSpec};
 use faer::Mat;
 use serde_json::{Map, Value};
 
-/// [`evaluate`] on the text of a JSON document.
+/// [`evaluate`] on the text of a JSON document ([`parse_json`]).
 pub fn evaluate_str(text: &str) -> Result<Value> {
-    let input: Value = serde_json::from_str(text).map_err(|e| {
+    evaluate(&parse_json("input JSON", text)?)
+}
+
+/// Parses JSON text, refusing a key repeated in one object (serde_json alone keeps the
+/// last one) with the key's path: `cannot read WHAT: robot.links[0].mass: duplicate key at
+/// line 6 column 29`.
+pub fn parse_json(what: &str, text: &str) -> Result<Value> {
+    use serde::de::DeserializeSeed;
+    let mut de = serde_json::Deserializer::from_str(text);
+    let value = StrictValue("").deserialize(&mut de).and_then(|v| de.end().map(|()| v));
+    value.map_err(|e| {
         let hint = if e.to_string().contains("number out of range") {
             " (a number that does not fit a finite f64)"
         } else {
             ""
         };
-        parse_error("input JSON", format!("{e}{hint}"))
-    })?;
-    evaluate(&input)
+        parse_error(what, format!("{e}{hint}"))
+    })
+}
+
+/// A [`Value`] deserialised with its JSON path (`""` at the top), so that a repeated key
+/// is an error naming it.
+struct StrictValue<'p>(&'p str);
+
+impl StrictValue<'_> {
+    fn child(&self, key: &str) -> String {
+        if self.0.is_empty() { key.to_string() } else { format!("{}.{key}", self.0) }
+    }
+}
+
+impl<'de> serde::de::DeserializeSeed<'de> for StrictValue<'_> {
+    type Value = Value;
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> std::result::Result<Value, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for StrictValue<'_> {
+    type Value = Value;
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a JSON value")
+    }
+    fn visit_bool<E>(self, b: bool) -> std::result::Result<Value, E> {
+        Ok(Value::Bool(b))
+    }
+    fn visit_i64<E>(self, n: i64) -> std::result::Result<Value, E> {
+        Ok(n.into())
+    }
+    fn visit_u64<E>(self, n: u64) -> std::result::Result<Value, E> {
+        Ok(n.into())
+    }
+    fn visit_f64<E: serde::de::Error>(self, x: f64) -> std::result::Result<Value, E> {
+        serde_json::Number::from_f64(x).map(Value::Number).ok_or_else(|| E::custom(format!("{}: non-finite number", self.0)))
+    }
+    fn visit_str<E>(self, s: &str) -> std::result::Result<Value, E> {
+        Ok(Value::String(s.to_owned()))
+    }
+    fn visit_string<E>(self, s: String) -> std::result::Result<Value, E> {
+        Ok(Value::String(s))
+    }
+    fn visit_unit<E>(self) -> std::result::Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Value, A::Error> {
+        let mut items = Vec::new();
+        while let Some(v) = seq.next_element_seed(StrictValue(&format!("{}[{}]", self.0, items.len())))? {
+            items.push(v);
+        }
+        Ok(Value::Array(items))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> std::result::Result<Value, A::Error> {
+        let mut out = Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            let path = self.child(&key);
+            if out.contains_key(&key) {
+                return Err(serde::de::Error::custom(format!("{path}: duplicate key")));
+            }
+            let value = map.next_value_seed(StrictValue(&path))?;
+            out.insert(key, value);
+        }
+        Ok(Value::Object(out))
+    }
 }
 
 /// Evaluates `M`, `c`, `g`, `τ`, `J`, `S`, `Ṁ` of the robot at every state of the input
@@ -91,6 +164,21 @@ pub fn evaluate(input: &Value) -> Result<Value> {
 
 /// The robot of `robot`, with its warnings formatted as `robot.links[i] (link i+1): …`.
 fn parse_robot(value: &Value) -> Result<(Robot, Vec<String>)> {
+    let spec = robot_spec(value)?;
+    let (robot, warnings) = spec.robot()?;
+    let warnings = warnings
+        .into_iter()
+        .map(|w| match w.link {
+            Some(k) => format!("robot.links[{}] (link {k}): {}", k - 1, w.message),
+            None => w.message,
+        })
+        .collect();
+    Ok((robot, warnings))
+}
+
+/// The [`RobotSpec`] of the JSON value `robot` (errors name the item by its path,
+/// `robot.links[1].com`, and each body is checked here).
+pub fn robot_spec(value: &Value) -> Result<RobotSpec> {
     let what = "robot";
     let map = object(value, what)?;
     only_keys(map, what, &["gravity", "links", "lenient"])?;
@@ -112,20 +200,11 @@ fn parse_robot(value: &Value) -> Result<(Robot, Vec<String>)> {
         .enumerate()
         .map(|(i, l)| parse_link(l, &format!("robot.links[{i}]"), lenient))
         .collect::<Result<Vec<LinkSpec>>>()?;
-    let spec = RobotSpec {
+    Ok(RobotSpec {
         gravity,
         links,
         lenient,
-    };
-    let (robot, warnings) = spec.robot()?;
-    let warnings = warnings
-        .into_iter()
-        .map(|w| match w.link {
-            Some(k) => format!("robot.links[{}] (link {k}): {}", k - 1, w.message),
-            None => w.message,
-        })
-        .collect();
-    Ok((robot, warnings))
+    })
 }
 
 /// One link, its body checked here so that errors name the link by its JSON path.

@@ -67,9 +67,18 @@ impl RobotSpec {
         }
     }
 
-    /// Reads a TOML robot file.
+    /// Reads a robot file: JSON (the `robot` of the `eval` schema, read by
+    /// [`crate::eval::parse_json`] and [`crate::eval::robot_spec`], so a repeated key is an
+    /// error) when its name ends in `.json`, TOML otherwise.
     pub fn read(path: &std::path::Path) -> Result<Self> {
-        crate::exam::fixture::read_toml(path)
+        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
+            let what = path.display().to_string();
+            let text = std::fs::read_to_string(path).map_err(|e| OracleError::Parse { what: what.clone(), why: e.to_string() })?;
+            let value = crate::eval::parse_json(&what, &text)?;
+            crate::eval::robot_spec(&value).map_err(|e| OracleError::Parse { what, why: e.to_string() })
+        } else {
+            crate::exam::fixture::read_toml(path)
+        }
     }
 
     /// Parses a JSON robot.

@@ -461,3 +461,23 @@ fn no_states_give_no_results() {
     let out = evaluate(&input(planar_2r(), json!([]))).expect("valid");
     assert_eq!(out, json!({"results": [], "warnings": []}));
 }
+
+/// A JSON robot file (`.json`, the `eval` schema of `robot`) is read with the `eval` rules:
+/// the example's robot reads, and a key repeated in one object is an error naming its path.
+#[test]
+fn json_robot_files_reject_duplicate_keys() {
+    let example: Value = serde_json::from_str(include_str!("../../fixtures/eval_example.json")).unwrap();
+    let robot = serde_json::to_string_pretty(&example["robot"]).unwrap();
+    let dir = std::env::temp_dir().join(format!("oracle-json-robot-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = dir.join("robot.json");
+    std::fs::write(&good, &robot).unwrap();
+    let spec = oracle::spec::RobotSpec::read(&good).expect("a JSON robot file reads");
+    assert_eq!(spec.links.len(), 2);
+    assert_eq!(spec.links[0].mass, 3.0);
+    let bad = dir.join("duplicate.json");
+    std::fs::write(&bad, robot.replacen("\"mass\": 3.0", "\"mass\": -1, \"mass\": 3.0", 1)).unwrap();
+    let e = oracle::spec::RobotSpec::read(&bad).unwrap_err().to_string();
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(e.contains("duplicate.json") && e.contains("links[0].mass: duplicate key at line "), "{e}");
+}

@@ -1,6 +1,18 @@
-//! Writing answers: numbers print in fixed or exponent notation.
+//! Reading fixtures and writing answers: duplicate keys are refused; numbers print in fixed
+//! or exponent notation.
 
 use oracle::exam::answers::Answers;
+use oracle::exam::ex1::Ex1Fixture;
+
+const EXAM: &str = include_str!("../../fixtures/ex1.toml");
+
+/// The `toml` crate refuses a key given twice (unlike serde_json): the error says so and
+/// where.
+#[test]
+fn toml_fixtures_reject_duplicate_keys() {
+    let e = Ex1Fixture::from_toml("twice.toml", &EXAM.replace("radius = 0.5", "radius = 0.5\nradius = 0.7")).unwrap_err().to_string();
+    assert!(e.contains("twice.toml") && e.contains("duplicate key"), "{e}");
+}
 
 fn text_of(x: f64) -> String {
     let mut a = Answers::default();

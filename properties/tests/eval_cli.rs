@@ -148,3 +148,21 @@ fn invalid_utf8_is_an_error_not_a_panic() {
         "{stderr}"
     );
 }
+
+/// A key repeated in one JSON object is an error naming the key's path (serde_json alone
+/// would keep the last value).
+#[test]
+fn duplicate_keys_are_rejected_with_their_path() {
+    fails_with(
+        &EXAMPLE.replacen("\"mass\": 3.0", "\"mass\": -1, \"mass\": 3.0", 1),
+        "robot.links[0].mass: duplicate key",
+    );
+    fails_with(
+        &EXAMPLE.replacen("\"states\": [", "\"states\": [], \"states\": [", 1),
+        "states: duplicate key",
+    );
+    fails_with(
+        &EXAMPLE.replacen("\"dq\": [0.5, -1.2]", "\"dq\": [0.5, -1.2], \"dq\": [0.0, 0.0]", 1),
+        "states[0].dq: duplicate key",
+    );
+}
