@@ -407,6 +407,30 @@ fn a_closed_pipe_exits_non_zero() {
     assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
 }
 
+/// A fixture, or a robot file named by a fixture, that is not TOML of its schema: the error
+/// names the file and the position, never the file's content.
+#[test]
+fn an_unreadable_file_is_named_by_position_not_content() {
+    let secret = fixture("root:x:0:0:SECRET-FIRST-LINE:/root:/bin/bash\nsecond SECRET line\n");
+    let secret_path = secret.0.display().to_string();
+    let ex3 = fixture(&format!("robot = {secret_path:?}\nq = [0, 0, 0, 0, 0, 0]\nwrench = [0, 0, 0, 0, 0, 0]\n"));
+    let ex4 = include_str!("../../fixtures/ex4.toml").replace("robot = \"ex2.toml\"", &format!("robot = {secret_path:?}"));
+    let ex4 = fixture(&ex4);
+    for (exercise, path) in [("ex1", &secret.0), ("ex2", &secret.0), ("ex3", &secret.0), ("ex4", &secret.0), ("ex3", &ex3.0), ("ex4", &ex4.0)] {
+        let out = midterm(&["exam", exercise, "--fixture", path.to_str().unwrap()]);
+        let case = format!("{exercise} {}", path.display());
+        assert_refused(&case, &out);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(&format!("{secret_path}: line 1, column ")), "{case}: {err}");
+        assert!(!err.contains("SECRET") && !err.contains("root:x"), "{case}: {err}");
+    }
+    // A value of the wrong type: the key and the position, not the value.
+    let out = exam_fixture("ex1", &EXAM.replace("radius = 0.5", "radius = \"SECRET\""), &[]);
+    assert_refused("radius = \"SECRET\"", &out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("line 10, column 10") && err.contains("obstacle.radius") && !err.contains("SECRET"), "{err}");
+}
+
 /// Huge and tiny numbers are printed in exponent notation (not hundreds of digits, not 0.0000).
 #[test]
 fn huge_and_tiny_numbers_print_in_exponent_notation() {

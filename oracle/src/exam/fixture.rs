@@ -62,9 +62,54 @@ pub fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
     parse_toml(&what, &text)
 }
 
-/// Parses a TOML fixture from text.
+/// Parses a TOML fixture from text. An error names `what`, the position and the key,
+/// never the file's content (which may be any file: `--fixture /etc/passwd`):
+/// `cannot read F: line 10, column 10: invalid type: string …, expected f64 (obstacle.radius)`.
 pub fn parse_toml<T: for<'de> Deserialize<'de>>(what: &str, text: &str) -> Result<T> {
-    toml::from_str(text).map_err(|e| OracleError::Parse { what: what.to_string(), why: e.to_string() })
+    toml::from_str(text).map_err(|e| OracleError::Parse { what: what.to_string(), why: toml_error(text, e) })
+}
+
+/// `line L, column C: message (key)` for a TOML error, without the source line that its
+/// `Display` quotes, and with the quoted values of the message (what was found, which comes
+/// before "expected") replaced by `…`.
+fn toml_error(text: &str, mut e: toml::de::Error) -> String {
+    let position = e.span().map(|span| {
+        let before = &text[..span.start.min(text.len())];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
+        format!("line {line}, column {column}: ")
+    });
+    e.set_input(None);
+    let shown = e.to_string();
+    let mut lines = shown.lines();
+    let message = lines.next().unwrap_or("").to_string();
+    let (found, expected) = match message.find("expected") {
+        Some(k) => message.split_at(k),
+        None => (message.as_str(), ""),
+    };
+    let key = lines.find_map(|l| l.strip_prefix("in `").and_then(|k| k.strip_suffix('`'))).map(|k| format!(" ({k})")).unwrap_or_default();
+    format!("{}{}{expected}{key}", position.unwrap_or_default(), redact_quoted(found))
+}
+
+/// `s` with every `"…"` and `` `…` `` span replaced by `…`.
+fn redact_quoted(s: &str) -> String {
+    let mut out = String::new();
+    let mut chars = s.chars();
+    while let Some(c) = chars.next() {
+        if matches!(c, '"' | '`') {
+            let mut escaped = false;
+            for d in chars.by_ref() {
+                if d == c && !escaped {
+                    break;
+                }
+                escaped = d == '\\' && !escaped;
+            }
+            out.push('…');
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// The repository's `fixtures/` folder.
