@@ -1,5 +1,6 @@
 //! Named answers of an exercise, for printing, JSON and snapshots.
 
+use crate::error::{OracleError, Result};
 use faer::{Col, Mat};
 use serde::Serialize;
 
@@ -61,6 +62,23 @@ impl Answers {
         self.items.iter().find(|(n, _, _)| n == name).map(|(_, _, v)| v)
     }
 
+    /// Every number is finite: an overflow or an undefined (NaN) answer is an error naming it.
+    pub fn ensure_finite(&self) -> Result<()> {
+        for (name, _, value) in &self.items {
+            let numbers: Vec<f64> = match value {
+                Value::Scalar(x) => vec![*x],
+                Value::Vector(v) => v.clone(),
+                Value::Matrix(m) => m.concat(),
+                Value::Integer(_) | Value::Bool(_) | Value::Text(_) => Vec::new(),
+            };
+            if let Some(x) = numbers.into_iter().find(|x| !x.is_finite()) {
+                let why = if x.is_nan() { "is undefined (NaN)".to_string() } else { format!("overflows f64 ({x}): the data are too large") };
+                return Err(OracleError::Numerical { what: format!("answer {name}"), why });
+            }
+        }
+        Ok(())
+    }
+
     /// A JSON object `{name: value}` in order (matrices as arrays of rows).
     pub fn to_json(&self) -> serde_json::Value {
         let mut map = serde_json::Map::new();
@@ -110,9 +128,22 @@ impl Answers {
     }
 }
 
+/// Whether `x` is written in exponent notation: `|x| ≥ 1e6` or `0 < |x| < 1e-4`.
+pub fn exponent_notation(x: f64) -> bool {
+    x.is_finite() && x != 0.0 && !(1e-4..1e6).contains(&x.abs())
+}
+
+/// `x` with 4 decimals, or in exponent notation with 4 significant digits
+/// ([`exponent_notation`]): `0.2155`, `1.000e6`, `-1.500e-7`.
+pub fn number(x: f64) -> String {
+    if exponent_notation(x) { format!("{x:.3e}") } else { format!("{x:.4}") }
+}
+
+/// A [`number`] right-aligned in 10 columns, round-off of unit-size data (`|x| < 5e-13`)
+/// written as 0.
 fn fmt(x: f64) -> String {
     let x = if x.abs() < 5e-13 { 0.0 } else { x };
-    format!("{x:>10.4}")
+    format!("{:>10}", number(x))
 }
 
 /// Rounds a float to `digits` significant digits (and `−0` to `0`).
