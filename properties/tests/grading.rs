@@ -225,3 +225,41 @@ fn an_interrupted_run_reports_the_checks_done_and_is_marked_incomplete() {
     assert!(report.incomplete.is_some() && report.to_table().contains("INCOMPLETE"), "{}", report.to_table());
     assert_eq!(report.to_gradescope()["extra_data"]["complete"], false);
 }
+
+/// The verdict of the registry's check `name` for `submission`, at the default settings.
+fn verdict_of(name: &str, submission: Shared) -> Verdict {
+    let check = properties::grade::registry().into_iter().find(|c| c.name == name).expect("a check of the registry");
+    run_check(&check, &submission, &Settings::default()).0
+}
+
+/// Exercise 4's frozen answer is graded by optimality, as the exam states it: at the
+/// fixture's `q̇ = (0.8, 0)` any `τ₂` in the box minimises `Ė = q̇ᵀτ` ("any, if q̇_j = 0"),
+/// so `τ₂ = ±T₂` earns the points as `τ₂ = 0` does; a `τ₂` outside the box, or a moving
+/// joint not at its bound, does not.
+#[test]
+fn ex4_exam_answers_accept_any_torque_in_the_box_for_a_joint_at_rest() {
+    use properties::contract::{Answer, EnergyDecrease};
+    use properties::oracle::dynamics::Robot;
+    /// The oracle's bang-bang, with `τ_j = at_rest · T_j` for the joints at rest and
+    /// `moving · T_j` (against the motion) for the others.
+    struct BangBang {
+        at_rest: f64,
+        moving: f64,
+    }
+    impl properties::contract::Redundancy for BangBang {}
+    impl properties::contract::Dynamics for BangBang {}
+    impl properties::contract::Ex2Model for BangBang {}
+    impl EnergyDecrease for BangBang {
+        fn fastest_energy_decrease(&self, _: &Robot, _: &[f64], dq: &[f64], bounds: &[f64]) -> Answer<Vec<f64>> {
+            Ok(dq.iter().zip(bounds).map(|(v, t)| if *v == 0.0 { self.at_rest * t } else { -self.moving * t * v.signum() }).collect())
+        }
+        fn energy_decrease_at_rest(&self, robot: &Robot, q: &[f64], bounds: &[f64]) -> Answer<Vec<f64>> {
+            Oracle.energy_decrease_at_rest(robot, q, bounds)
+        }
+    }
+    oracle::init();
+    for (at_rest, moving, passes) in [(0.0, 1.0, true), (-1.0, 1.0, true), (1.0, 1.0, true), (0.3, 1.0, true), (-2.0, 1.0, false), (0.0, 0.5, false), (0.0, -1.0, false)] {
+        let verdict = verdict_of("ex4_exam_answers", Arc::new(BangBang { at_rest, moving }));
+        assert_eq!(verdict == Verdict::Passed, passes, "τ_j = {at_rest}·T_j at rest, −{moving}·T_j sign q̇_j moving: {verdict:?}");
+    }
+}

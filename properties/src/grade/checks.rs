@@ -74,7 +74,7 @@ pub fn registry() -> Vec<Check> {
         check!(ex4_energy_decreases_from_rest, EX4, "EnergyDecrease", SelfConsistency, 1.0, 32, ex4_case(), energy::energy_decreases_from_rest, "from rest with the chosen τ, E decreases as Ë t²/2"),
         Check { name: "ex1_exam_answers", topic: EXAM, contract: "Redundancy", claim: "the official numbers of Exercise 1 (q̇_PG, q̇_TP,A, q̇_TP,B, H, ∇H)", kind: Frozen, default_points: 3.0, run: |s, _| single(|| super::frozen::ex1(s)) },
         Check { name: "ex3_exam_answers", topic: EXAM, contract: "Dynamics", claim: "Exercise 3 on the PUMA 560: NE₀(q, 0, 0) = 0 in free space and Jᵀ F_e with the fixture's wrench", kind: Frozen, default_points: 2.0, run: |s, _| single(|| super::frozen::ex3(s)) },
-        Check { name: "ex4_exam_answers", topic: EXAM, contract: "EnergyDecrease", claim: "Exercise 4 at the fixture: τ = −T sign q̇ (0 at rest) and τ = g/2", kind: Frozen, default_points: 2.0, run: |s, _| single(|| super::frozen::ex4(s)) },
+        Check { name: "ex4_exam_answers", topic: EXAM, contract: "EnergyDecrease", claim: "Exercise 4 at the fixture: τ minimises Ė = q̇ᵀτ in the box (any τ_j in the box for q̇_j = 0) and τ = g/2 at rest", kind: Frozen, default_points: 2.0, run: |s, _| single(|| super::frozen::ex4(s)) },
     ]
 }
 

@@ -69,13 +69,15 @@ pub fn ex3(s: &(dyn Submission + Send + Sync)) -> Outcome {
     close("NE₀(q, 0, 0; F_e)", &with, &expected.jacobian_transpose_wrench)
 }
 
-/// Exercise 4 on `fixtures/ex4.toml`.
+/// Exercise 4 on `fixtures/ex4.toml`, graded by optimality: the moving state's `τ` minimises
+/// `Ė = q̇ᵀτ` in the box (any `τ_j` in the box for the joint at rest, `q̇₂ = 0`), and the
+/// at-rest `τ` is `g/2`, the unique minimiser of `Ë`.
 pub fn ex4(s: &(dyn Submission + Send + Sync)) -> Outcome {
     let f = oracle::exam::ex4::Ex4Fixture::exam().map_err(|e| TestCaseError::fail(e.to_string()))?;
     let expected = oracle::exam::ex4::solve(&f).map_err(|e| TestCaseError::fail(e.to_string()))?;
     let robot = oracle::exam::ex2::robot(&f.parameters).map_err(|e| TestCaseError::fail(e.to_string()))?;
     let bang = answer("fastest_energy_decrease", s.fastest_energy_decrease(&robot, &f.moving_q, &f.moving_dq, &expected.bounds))?;
-    close("τ (moving, bang-bang)", &bang, &expected.bang_bang)?;
+    crate::theorems::energy::minimises_energy_rate(&bang, &f.moving_dq, &expected.bounds)?;
     let rest = answer("energy_decrease_at_rest", s.energy_decrease_at_rest(&robot, &f.rest_q, &expected.bounds))?;
     close("τ (at rest)", &rest, &expected.half_gravity)
 }

@@ -25,18 +25,26 @@ pub fn energy_acceleration_at_rest(c: &Ex4Case, tau: &[f64]) -> Result<f64, Test
     Ok(ddq.iter().zip(tau).map(|(a, t)| a * t).sum())
 }
 
+/// `τ` lies in the box `|τ_j| ≤ T_j` and attains the minimum of `Ė = q̇ᵀτ` over it,
+/// `−Σ T_j |q̇_j|`: `τ_j = −T_j sign q̇_j` for a moving joint, any `τ_j` in the box for a
+/// joint at rest (the exam: "any, if q̇_j = 0"). Returns `Ė(τ)`.
+pub fn minimises_energy_rate(tau: &[f64], dq: &[f64], bounds: &[f64]) -> Result<f64, super::CaseError> {
+    in_box(tau, bounds)?;
+    let rate: f64 = dq.iter().zip(tau).map(|(v, t)| v * t).sum();
+    let optimum: f64 = -dq.iter().zip(bounds).map(|(v, t)| v.abs() * t).sum::<f64>();
+    ensure(Tol::scaled(1e-9, optimum.abs()).matches(rate, optimum), || format!("Ė = q̇ᵀτ = {rate:.9} for τ = {tau:?}, but the minimum over the box is −Σ T|q̇| = {optimum:.9}"))?;
+    Ok(rate)
+}
+
 /// **Bang-bang decreases E fastest (item i).** With `Ė = q̇ᵀτ` and `|τ_i| ≤ T_i`, the
 /// submission's `τ` lies in the box and `q̇ᵀτ = −Σ T_j |q̇_j| ≤ q̇ᵀτ'` for every `τ'` in the
-/// box (here a random one). Hypotheses: no contact, no friction.
+/// box (here a random one) ([`minimises_energy_rate`]). Hypotheses: no contact, no friction.
 pub fn bang_bang_minimises_energy_rate<S: EnergyDecrease + ?Sized>(s: &S, c: &Ex4Case) -> super::Outcome {
     let tau = answer("fastest_energy_decrease", s.fastest_energy_decrease(&c.robot, &c.q, &c.dq, &c.bounds))?;
-    in_box(&tau, &c.bounds)?;
-    let rate: f64 = c.dq.iter().zip(&tau).map(|(v, t)| v * t).sum();
-    let optimum: f64 = -c.dq.iter().zip(&c.bounds).map(|(v, t)| v.abs() * t).sum::<f64>();
+    let rate = minimises_energy_rate(&tau, &c.dq, &c.bounds)?;
     let other: f64 = c.dq.iter().zip(&c.other_torque).map(|(v, t)| v * t).sum();
-    let tol = Tol::scaled(1e-9, optimum.abs());
-    ensure(tol.matches(rate, optimum), || format!("Ė = q̇ᵀτ = {rate:.9}, but the minimum over the box is −Σ T|q̇| = {optimum:.9}"))?;
-    ensure(rate <= other + tol.abs, || format!("Ė(τ) = {rate:.9} > Ė(τ') = {other:.9} for τ' = {:?} in the box", c.other_torque))
+    let slack = Tol::scaled(1e-9, rate.abs()).abs;
+    ensure(rate <= other + slack, || format!("Ė(τ) = {rate:.9} > Ė(τ') = {other:.9} for τ' = {:?} in the box", c.other_torque))
 }
 
 /// **At rest, `τ = g/2` minimises Ë (item ii).** At `q̇ = 0`, `Ė = 0` for every `τ` and
