@@ -263,3 +263,25 @@ fn ex4_exam_answers_accept_any_torque_in_the_box_for_a_joint_at_rest() {
         assert_eq!(verdict == Verdict::Passed, passes, "τ_j = {at_rest}·T_j at rest, −{moving}·T_j sign q̇_j moving: {verdict:?}");
     }
 }
+
+/// Equilibria are compared modulo 2π, and the contract says so: the oracle's list with
+/// every angle moved into `[0, 2π)` passes `ex2_equilibria_are_complete`.
+#[test]
+fn equilibria_in_zero_to_two_pi_pass_as_the_contract_says() {
+    use properties::contract::{Answer, Ex2Model, Ex2Parameters};
+    struct ZeroToTwoPi;
+    impl properties::contract::Redundancy for ZeroToTwoPi {}
+    impl properties::contract::Dynamics for ZeroToTwoPi {}
+    impl properties::contract::EnergyDecrease for ZeroToTwoPi {}
+    impl Ex2Model for ZeroToTwoPi {
+        fn equilibria(&self, p: &Ex2Parameters) -> Answer<Vec<[f64; 2]>> {
+            Ok(Oracle.equilibria(p)?.into_iter().map(|q| q.map(|x| x.rem_euclid(std::f64::consts::TAU))).collect())
+        }
+    }
+    oracle::init();
+    let exam = oracle::exam::ex2::Ex2Fixture::exam().unwrap().parameters;
+    assert!(Oracle.equilibria(&exam).unwrap().iter().flatten().any(|x| *x < 0.0), "the shift moves some angle");
+    assert_eq!(verdict_of("ex2_equilibria_are_complete", Arc::new(ZeroToTwoPi)), Verdict::Passed);
+    let contract = include_str!("../src/contract/ex2.rs");
+    assert!(contract.contains("compared modulo 2π") && !contract.contains("(−π, π]²"), "the contract states how equilibria are compared");
+}

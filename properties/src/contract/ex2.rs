@@ -43,7 +43,8 @@ pub trait Ex2Model {
         let _ = (p, t);
         Err(Unavailable::NotImplemented)
     }
-    /// Every unforced equilibrium `q_e` (`g(q_e) = 0`) in `(−π, π]²`, in any order.
+    /// Every unforced equilibrium `q_e` (`g(q_e) = 0`), each once, in any order. Angles are
+    /// compared modulo 2π: any representative passes (`(−π, π]`, `[0, 2π)`, …).
     fn equilibria(&self, p: &Ex2Parameters) -> Answer<Vec<[f64; 2]>> {
         let _ = p;
         Err(Unavailable::NotImplemented)

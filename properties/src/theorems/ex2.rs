@@ -108,7 +108,8 @@ pub fn desired_torque_matches_oracle<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -
 }
 
 /// **The equilibria are all of them, and only them.** The submission's list, in any order
-/// and modulo 2π, equals the oracle's root search of `g(q) = 0` over `(−π, π]²`.
+/// and with angles compared modulo 2π (any representative), equals the oracle's root search
+/// of `g(q) = 0` over `(−π, π]²`, each equilibrium once.
 /// Hypotheses (enforced by rejecting the case): `||a₅| − |a₄|| ≥ 0.05`, `|a₆| ≥ 0.05`.
 pub fn equilibria_are_complete<S: Ex2Model + ?Sized>(s: &S, c: &Ex2Case) -> super::Outcome {
     let p = &c.parameters;
