@@ -100,7 +100,8 @@ macro_rules! __grade_tests {
             dynamics_inertia_matrix_spd, dynamics_s_reproduces_c, dynamics_mdot_minus_2s_skew, dynamics_s_is_christoffel,
             dynamics_ne_equals_model, dynamics_ne0_at_rest_is_zero, dynamics_static_wrench, dynamics_wrench_in_motion,
             dynamics_gravity_is_potential_gradient, dynamics_kinetic_energy, dynamics_energy_balance, dynamics_energy_conserved,
-            dynamics_ne_matches_oracle, dynamics_m_matches_oracle, dynamics_g_matches_oracle, dynamics_j_matches_oracle,
+            dynamics_ne_matches_oracle, dynamics_m_matches_oracle, dynamics_g_matches_oracle, dynamics_energy_matches_oracle,
+            dynamics_j_matches_oracle,
             ex3_exam_answers);
     };
     (EnergyDecrease) => {

@@ -83,6 +83,11 @@ proptest! {
     }
 
     #[test]
+    fn energy_matches_oracle(c in robot_case()) {
+        dynamics::energy_matches_oracle(&Oracle, &c)?;
+    }
+
+    #[test]
     fn jacobian_matches_oracle(c in robot_case()) {
         dynamics::jacobian_matches_oracle(&Oracle, &c)?;
     }

@@ -281,6 +281,16 @@ fn differential_checks_reject_data_and_convention_mistakes() {
     reject_all("inertia_matrix_matches_oracle", dynamics::inertia_matrix_matches_oracle, &[D::ComOffsetDropped, D::DiagonalInertiaMatrix]);
     reject_all("gravity_terms_match_oracle", dynamics::gravity_terms_match_oracle, &[D::ComOffsetDropped, D::GravitySignFlipped]);
     reject_all("jacobian_matches_oracle", dynamics::jacobian_matches_oracle, &[D::PrismaticJacobianAsRevolute]);
+    reject_all("energy_matches_oracle", dynamics::energy_matches_oracle, &[D::ComOffsetDropped, D::PotentialEnergyOffset]);
+}
+
+/// A potential energy with another reference is consistent with everything but the
+/// contract: `g = ∂U/∂q` and the energy balance accept it, only the oracle's `U` rejects it.
+#[test]
+fn offset_potential_energy_is_self_consistent() {
+    let m = D::PotentialEnergyOffset;
+    assert_eq!(falsify(robot_case(), CASES, |c| dynamics::gravity_terms_are_potential_gradient(&m, c)), Ok(None));
+    assert_eq!(falsify(robot_case(), 16, |c| dynamics::energy_conserved_in_free_motion(&m, c)), Ok(None));
 }
 
 /// The COM-free model is self-consistent (it is the exact model of another robot): every
@@ -322,6 +332,7 @@ fn killer(m: D) -> (&'static str, DynamicsTheorem) {
         D::NonChristoffelFactorization => ("mdot_minus_two_s_is_skew_symmetric", dynamics::mdot_minus_two_s_is_skew_symmetric),
         D::DiagonalInertiaMatrix => ("newton_euler_equals_model_terms", dynamics::newton_euler_equals_model_terms),
         D::PrismaticJacobianAsRevolute => ("jacobian_matches_oracle", dynamics::jacobian_matches_oracle),
+        D::PotentialEnergyOffset => ("energy_matches_oracle", dynamics::energy_matches_oracle),
     }
 }
 

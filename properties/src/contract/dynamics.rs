@@ -43,7 +43,10 @@ pub trait Dynamics {
         let _ = (robot, q);
         Err(Unavailable::NotImplemented)
     }
-    /// Kinetic and potential energy `(T, U)`, `U = −Σ m_i gᵀ p_ci` (base origin reference).
+    /// Kinetic and potential energy `(T, U)`: `U = −Σ_i m_i gᵀ p_ci` with `p_ci` the centre
+    /// of mass of link `i` in the base frame. Its reference is the base origin (`U = 0` when
+    /// every centre of mass lies in the plane through `O_0` orthogonal to `g`), with no
+    /// constant added: not `U(q) − U(q₀)` for a home configuration `q₀`.
     fn energy(&self, robot: &Robot, q: &[f64], dq: &[f64]) -> Answer<(f64, f64)> {
         let _ = (robot, q, dq);
         Err(Unavailable::NotImplemented)

@@ -68,6 +68,7 @@ pub fn registry() -> Vec<Check> {
         check!(dynamics_ne_matches_oracle, EX3, "Dynamics", Differential, 2.0, 64, robot_case(), dynamics::inverse_dynamics_matches_oracle, "NE with gravity and wrench equals the oracle's"),
         check!(dynamics_m_matches_oracle, EX3, "Dynamics", Differential, 1.0, 64, robot_case(), dynamics::inertia_matrix_matches_oracle, "M(q) equals the oracle's"),
         check!(dynamics_g_matches_oracle, EX3, "Dynamics", Differential, 1.0, 64, robot_case(), dynamics::gravity_terms_match_oracle, "g(q) equals the oracle's"),
+        check!(dynamics_energy_matches_oracle, EX3, "Dynamics", Differential, 1.0, 64, robot_case(), dynamics::energy_matches_oracle, "T and U equal the oracle's (U = −Σ m_i gᵀ p_ci, zero at the base origin)"),
         check!(dynamics_j_matches_oracle, EX3, "Dynamics", Differential, 1.0, 64, robot_case(), dynamics::jacobian_matches_oracle, "the geometric Jacobian equals the oracle's"),
         check!(ex4_bang_bang, EX4, "EnergyDecrease", SelfConsistency, 2.0, 64, ex4_case(), energy::bang_bang_minimises_energy_rate, "τ = −T sign q̇ minimises Ė = q̇ᵀτ in the box"),
         check!(ex4_half_gravity, EX4, "EnergyDecrease", SelfConsistency, 2.0, 64, ex4_case(), energy::half_gravity_minimises_energy_acceleration, "at rest τ = g/2 minimises Ë = −¼ gᵀM⁻¹g"),

@@ -191,10 +191,13 @@ pub enum DynamicsMutant {
     /// Prismatic columns of the Jacobian computed like revolute ones, `(z × (p_n − p_j); z)`
     /// instead of `(z; 0)`.
     PrismaticJacobianAsRevolute,
+    /// The potential energy measured from the configuration `q = 0`, `U(q) − U(0)`: a
+    /// constant offset, so `g = ∂U/∂q` and the energy balance still hold.
+    PotentialEnergyOffset,
 }
 
 impl DynamicsMutant {
-    pub const ALL: [DynamicsMutant; 9] = [
+    pub const ALL: [DynamicsMutant; 10] = [
         DynamicsMutant::CoriolisSignFlipped,
         DynamicsMutant::ComOffsetDropped,
         DynamicsMutant::WrenchInEndEffectorFrame,
@@ -204,6 +207,7 @@ impl DynamicsMutant {
         DynamicsMutant::NonChristoffelFactorization,
         DynamicsMutant::DiagonalInertiaMatrix,
         DynamicsMutant::PrismaticJacobianAsRevolute,
+        DynamicsMutant::PotentialEnergyOffset,
     ];
 
     /// The robot this mutant effectively models (for the mistakes in the robot's data).
@@ -308,6 +312,11 @@ impl Dynamics for DynamicsMutant {
     fn energy(&self, robot: &Robot, q: &[f64], dq: &[f64]) -> Answer<(f64, f64)> {
         match self {
             DynamicsMutant::ComOffsetDropped => Oracle.energy(&self.model(robot)?, q, dq),
+            DynamicsMutant::PotentialEnergyOffset => {
+                let (t, u) = Oracle.energy(robot, q, dq)?;
+                let zero = vec![0.0; robot.dof()];
+                Ok((t, u - Oracle.energy(robot, &zero, &zero)?.1))
+            }
             _ => Oracle.energy(robot, q, dq),
         }
     }

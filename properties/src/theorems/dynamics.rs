@@ -256,16 +256,35 @@ pub fn inertia_matrix_matches_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase)
     mat_close("M(q) (must equal the oracle's)", got.as_ref(), expected.as_ref(), Tol::scaled(1e-8, max_abs(expected.as_ref())))
 }
 
-/// **`g(q)` equals the oracle's.** Tolerance `1e-8` relative to `Σ_i m_i ‖g₀‖ · max(‖p_ci‖, 1)`
-/// (a bound on the gravity torques' magnitude from the robot's data; `g₀` the gravity vector).
+/// `Σ_i m_i ‖g₀‖ · max(‖p_ci‖, 1)` (`g₀` the gravity vector): a bound on `|U|` and on the
+/// gravity torques' magnitude from the robot's data at `q`.
+fn weight_scale(r: &Robot, q: &[f64]) -> Result<f64, TestCaseError> {
+    let frames = oracle::kinematics::forward_kinematics(r.chain(), q).map_err(|e| oracle_failure("forward kinematics", e))?;
+    let g0 = oracle::vec3::Vec3(r.gravity()).norm();
+    Ok(r.bodies().iter().zip(&frames[1..]).map(|(b, f)| b.mass * g0 * f.apply(oracle::vec3::Vec3(b.com)).norm().max(1.0)).sum())
+}
+
+/// **`g(q)` equals the oracle's.** Tolerance `1e-8` relative to [`weight_scale`].
 pub fn gravity_terms_match_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let (r, n) = (&c.robot, c.robot.dof());
     let got = vector("gravity_terms", s.gravity_terms(r, &c.q), n)?;
     let expected = Oracle.gravity_terms(r, &c.q).map_err(|e| oracle_failure("g", e))?;
-    let frames = oracle::kinematics::forward_kinematics(r.chain(), &c.q).map_err(|e| oracle_failure("forward kinematics", e))?;
-    let g0 = oracle::vec3::Vec3(r.gravity()).norm();
-    let scale: f64 = r.bodies().iter().zip(&frames[1..]).map(|(b, f)| b.mass * g0 * f.apply(oracle::vec3::Vec3(b.com)).norm().max(1.0)).sum();
-    col_close("g(q) (must equal the oracle's)", &col(&got), &col(&expected), Tol::scaled(1e-8, scale))
+    col_close("g(q) (must equal the oracle's)", &col(&got), &col(&expected), Tol::scaled(1e-8, weight_scale(r, &c.q)?))
+}
+
+/// **`T` and `U` equal the oracle's.** `T(q, q̇)` is unique, and the contract fixes the
+/// reference of `U = −Σ m_i gᵀ p_ci` (zero at the base origin), so a `U` from another
+/// reference, a constant offset that `g = ∂U/∂q` and the energy balance cannot see, fails.
+/// Tolerances `1e-8` relative to `max|M| ‖q̇‖₁²` (T) and to [`weight_scale`] (U).
+pub fn energy_matches_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
+    let r = &c.robot;
+    let (t, u) = answer("energy", s.energy(r, &c.q, &c.dq))?;
+    let (t_ref, u_ref) = Oracle.energy(r, &c.q, &c.dq).map_err(|e| oracle_failure("the energy", e))?;
+    let m = Oracle.inertia_matrix(r, &c.q).map_err(|e| oracle_failure("M", e))?;
+    let t_tol = Tol::scaled(1e-8, max_abs(m.as_ref()) * l1(&c.dq).powi(2));
+    ensure(t_tol.matches(t, t_ref), || format!("T = {t:.12e}, expected {t_ref:.12e}"))?;
+    let u_tol = Tol::scaled(1e-8, weight_scale(r, &c.q)?);
+    ensure(u_tol.matches(u, u_ref), || format!("U = {u:.12e}, expected {u_ref:.12e} (U = −Σ m_i gᵀ p_ci, zero at the base origin; difference {:.6e})", u - u_ref))
 }
 
 /// **The geometric Jacobian of `O_n` equals the oracle's** (6×n, linear rows first).
