@@ -35,18 +35,21 @@ fn norm(m: MatRef<'_, f64>) -> f64 {
     s.sqrt()
 }
 
-/// Planar forward kinematics: the joint positions `O_0 … O_n`.
-fn planar_joints(chain: &Chain, q: &[f64]) -> Answer<Vec<[f64; 2]>> {
-    if chain.links().iter().any(|l| l.joint != Joint::Revolute || l.alpha != 0.0 || l.d != 0.0) || q.len() != chain.dof() {
-        return Err(Unavailable::Failed("only planar nR arms are supported".into()));
-    }
-    let (mut p, mut angle, mut out) = ([0.0, 0.0], 0.0, vec![[0.0, 0.0]]);
-    for (l, qi) in chain.links().iter().zip(q) {
-        angle += qi + l.theta;
-        p = [p[0] + l.a * angle.cos(), p[1] + l.a * angle.sin()];
-        out.push(p);
-    }
-    Ok(out)
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+/// The z axis of a rotation (its third column): a joint axis.
+fn z_axis(r: &[[f64; 3]; 3]) -> [f64; 3] {
+    [r[0][2], r[1][2], r[2][2]]
 }
 
 /// Frames of a DH chain: `(R_i, p_i)` for `i = 0..=n` (standard DH, revolute or prismatic).
@@ -85,10 +88,9 @@ impl Redundancy for MySolution {
         let mut j = Mat::zeros(6, q.len());
         for (k, l) in chain.links().iter().enumerate() {
             let (r, p) = f[k];
-            let z = [r[0][2], r[1][2], r[2][2]];
+            let z = z_axis(&r);
             if l.joint == Joint::Revolute {
-                let d = [pe[0] - p[0], pe[1] - p[1], pe[2] - p[2]];
-                let lin = [z[1] * d[2] - z[2] * d[1], z[2] * d[0] - z[0] * d[2], z[0] * d[1] - z[1] * d[0]];
+                let lin = cross(z, sub(pe, p));
                 for i in 0..3 {
                     j[(i, k)] = lin[i];
                     j[(i + 3, k)] = z[i];
@@ -122,29 +124,41 @@ impl Redundancy for MySolution {
     }
 
     fn clearance(&self, chain: &Chain, q: &[f64], obstacle: &Obstacle) -> Answer<ClearanceAnswer> {
-        let joints = planar_joints(chain, q)?;
-        let c = [obstacle.center.0[0], obstacle.center.0[1]];
-        // Closest point on each segment O_{i−1} O_i; keep the best (link, point).
-        let mut best = (f64::INFINITY, 0usize, [0.0, 0.0]);
-        for i in 1..joints.len() {
-            let (a, b) = (joints[i - 1], joints[i]);
-            let ab = [b[0] - a[0], b[1] - a[1]];
-            let len2 = ab[0] * ab[0] + ab[1] * ab[1];
-            let t = if len2 > 0.0 { (((c[0] - a[0]) * ab[0] + (c[1] - a[1]) * ab[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
-            let p = [a[0] + t * ab[0], a[1] + t * ab[1]];
-            let d = ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt();
-            if d < best.0 {
-                best = (d, i, p);
+        let f = frames(chain, q)?;
+        let c = obstacle.center.0;
+        // Link i's skeleton is O_{i−1} → K_i = O_{i−1} + d_i z_{i−1} → O_i. Keep the closest
+        // point p and how many joints move it: i, or i − 1 for the vertex O_{i−1} itself.
+        let mut best = (f64::INFINITY, 0usize, [0.0; 3]);
+        for (i, l) in chain.links().iter().enumerate() {
+            let (r, o) = f[i];
+            let (z, d) = (z_axis(&r), if l.joint == Joint::Revolute { l.d } else { q[i] + l.d });
+            let knee = [o[0] + d * z[0], o[1] + d * z[1], o[2] + d * z[2]];
+            for (piece, (a, b)) in [(o, knee), (knee, f[i + 1].1)].into_iter().enumerate() {
+                let ab = sub(b, a);
+                let len2 = dot(ab, ab);
+                let t = if len2 > 0.0 { (dot(sub(c, a), ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+                let p = [a[0] + t * ab[0], a[1] + t * ab[1], a[2] + t * ab[2]];
+                let dist = dot(sub(p, c), sub(p, c)).sqrt();
+                if dist < best.0 {
+                    best = (dist, if piece == 0 && t == 0.0 { i } else { i + 1 }, p);
+                }
             }
         }
-        let (d, link, p) = best;
-        if d == 0.0 {
+        let (dist, movers, p) = best;
+        if dist == 0.0 {
             return Err(Unavailable::Failed("the arm passes through the obstacle centre".into()));
         }
-        let u = [(p[0] - c[0]) / d, (p[1] - c[1]) / d];
-        // ∇H_j = uᵀ ∂P_m/∂q_j = uᵀ (ẑ × (P_m − O_{j−1})) for the joints before the point.
-        let gradient = Col::from_fn(q.len(), |j| if j < link { u[0] * -(p[1] - joints[j][1]) + u[1] * (p[0] - joints[j][0]) } else { 0.0 });
-        Ok(ClearanceAnswer { clearance: d - obstacle.radius, closest_point: [p[0], p[1], 0.0], gradient })
+        let u = [(p[0] - c[0]) / dist, (p[1] - c[1]) / dist, (p[2] - c[2]) / dist];
+        // ∇H_j = uᵀ ∂p/∂q_j: z × (p − O) about a revolute axis, z along a prismatic one.
+        let gradient = Col::from_fn(q.len(), |j| {
+            if j >= movers {
+                return 0.0;
+            }
+            let (r, o) = f[j];
+            let z = z_axis(&r);
+            dot(u, if chain.links()[j].joint == Joint::Revolute { cross(z, sub(p, o)) } else { z })
+        });
+        Ok(ClearanceAnswer { clearance: dist - obstacle.radius, closest_point: p, gradient })
     }
 }
 

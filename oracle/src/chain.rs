@@ -83,6 +83,12 @@ impl Chain {
         Chain::new(lengths.iter().map(|&l| DhLink::revolute(0.0, l, 0.0, 0.0)).collect())
     }
 
+    /// Whether this is a planar nR arm: every joint revolute with `α = d = 0`, so that the
+    /// chain moves in the plane `z = 0`.
+    pub fn is_planar(&self) -> bool {
+        self.links.iter().all(|l| l.joint == Joint::Revolute && l.alpha == 0.0 && l.d == 0.0)
+    }
+
     /// Number of joints.
     pub fn dof(&self) -> usize {
         self.links.len()

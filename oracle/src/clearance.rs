@@ -91,7 +91,9 @@ pub struct Clearance {
 /// closer than this are the same point.
 pub const TIE_RTOL: f64 = 1e-9;
 
-fn closest_on_segment(a: Vec3<f64>, b: Vec3<f64>, c: Vec3<f64>) -> (f64, Vec3<f64>) {
+/// The point of the segment `a b` closest to `c`, and its position `t ∈ [0, 1]` on it
+/// (`t = 0` for a segment of no length).
+pub fn closest_on_segment(a: Vec3<f64>, b: Vec3<f64>, c: Vec3<f64>) -> (f64, Vec3<f64>) {
     let ab = b - a;
     let len2 = ab.norm_squared();
     let t = if len2 > 0.0 { ((c - a).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };

@@ -88,7 +88,8 @@ macro_rules! __grade_tests {
             pg_realises_primary_task, pg_secondary_term_in_null_space, pg_matches_oracle, tp_equals_pg_when_realisable,
             tp_realises_both_tasks_and_is_shorter, tp_second_task_least_squares, tp_bounded_for_rank_deficient_second_task,
             tp_matches_oracle, clearance_is_brute_force_minimum, clearance_gradient_matches_finite_differences,
-            clearance_matches_oracle, ex1_exam_answers);
+            clearance_matches_oracle, clearance_spatial_is_brute_force_minimum, clearance_spatial_gradient_matches_finite_differences,
+            clearance_spatial_matches_oracle, ex1_exam_answers);
     };
     (Ex2Model) => {
         $crate::__grade_check_tests!("Ex2Model", every_ex2model_check_has_a_test;

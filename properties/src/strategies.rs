@@ -237,9 +237,8 @@ pub fn clearance_case() -> impl Strategy<Value = ClearanceCase> {
 
 /// A spatial 1–6-joint chain with revolute and prismatic joints ([`spatial_chain`], so
 /// links have knees `K_i ≠ O_{i−1}` and prismatic joints change their lengths) and a sphere:
-/// centre in [−2, 2]³ m, radius in [0.1, 1] m, with a unique closest point. For the
-/// oracle's own theorems: the graded clearance checks stay with the exam's planar arm.
-/// Prismatic offsets `d_i + q_i` are multiples of 0.1 m, so an axis piece has length exactly
+/// centre in [−2, 2]³ m, radius in [0.1, 1] m, with a unique closest point (the graded
+/// `clearance_spatial_*` checks; the others use the exam's planar arms). Prismatic offsets `d_i + q_i` are multiples of 0.1 m, so an axis piece has length exactly
 /// zero (a kink, filtered out as a tie) or at least 0.1 m: no kink lies within the
 /// finite-difference step.
 pub fn spatial_clearance_case() -> impl Strategy<Value = ClearanceCase> {

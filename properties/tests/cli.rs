@@ -36,7 +36,7 @@ fn default_command_grades_the_typical_student() {
     let out = midterm(&[]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("Grading the typical student submission") && text.contains("pg_realises_primary_task") && text.contains("score 16.0 / 73.0"), "{text}");
+    assert!(text.contains("Grading the typical student submission") && text.contains("pg_realises_primary_task") && text.contains("score 17.0 / 76.0"), "{text}");
 }
 
 #[test]

@@ -110,57 +110,18 @@ fn kinematics_theorems_reject_the_off_by_one_jacobian() {
 }
 
 // ---------------------------------------------------------------------------------------
-// Clearance of spatial chains (the oracle's theorems; the graded checks use planar arms, on
-// which these two mistakes are invisible, so they are not in the graded corpus).
+// Clearance of spatial chains: mistakes invisible on planar arms.
 // ---------------------------------------------------------------------------------------
 
-/// Spatial-chain clearance mistakes, each a wrapper around the oracle's answer.
-#[derive(Clone, Copy, Debug)]
-enum SpatialClearanceMutant {
-    /// The skeleton as straight segments `O_{i−1} O_i` (no knee `K_i`): right for a planar
-    /// arm only.
-    StraightSegments,
-    /// `J_m` built as if every joint were revolute (`z_{j−1} × (P_m − O_{j−1})`).
-    AllJointsRevolute,
-}
-
-impl properties::contract::Redundancy for SpatialClearanceMutant {
-    fn clearance(&self, chain: &oracle::chain::Chain, q: &[f64], o: &oracle::clearance::Obstacle) -> properties::contract::Answer<properties::contract::ClearanceAnswer> {
-        let mut answer = properties::submissions::Oracle.clearance(chain, q, o)?;
-        let frames = oracle::kinematics::frames(chain, q);
-        match self {
-            SpatialClearanceMutant::StraightSegments => {
-                let distance = frames
-                    .windows(2)
-                    .map(|w| {
-                        let (a, ab) = (w[0].pos, w[1].pos - w[0].pos);
-                        let len2 = ab.norm_squared();
-                        let t = if len2 > 0.0 { ((o.center - a).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
-                        (a + ab.scale(t) - o.center).norm()
-                    })
-                    .fold(f64::INFINITY, f64::min);
-                answer.clearance = distance - o.radius;
-            }
-            SpatialClearanceMutant::AllJointsRevolute => {
-                let c = oracle::clearance::clearance(chain, q, o).map_err(|e| properties::contract::Unavailable::Failed(e.to_string()))?;
-                let (p, link) = (c.closest.position, c.closest.point.link);
-                let u = (p - o.center).scale(1.0 / (p - o.center).norm());
-                answer.gradient = faer::Col::from_fn(chain.dof(), |j| if j < link { frames[j].z().cross(p - frames[j].pos).dot(u) } else { 0.0 });
-            }
-        }
-        Ok(answer)
-    }
-}
-
 #[test]
-fn brute_force_clearance_of_spatial_chains_rejects_straight_segments() {
-    let m = SpatialClearanceMutant::StraightSegments;
+fn brute_force_clearance_of_spatial_chains_rejects_a_skeleton_without_knees() {
+    let m = SkeletonWithoutKnees;
     assert_rejected("clearance_is_brute_force_minimum", m, falsify(spatial_clearance_case(), CASES, |c| clearance::clearance_is_brute_force_minimum(&m, c)));
 }
 
 #[test]
 fn finite_differences_on_spatial_chains_reject_a_revolute_only_jacobian() {
-    let m = SpatialClearanceMutant::AllJointsRevolute;
+    let m = ClearanceJacobianAllRevolute;
     assert_rejected(
         "clearance_gradient_matches_finite_differences",
         m,
@@ -171,7 +132,19 @@ fn finite_differences_on_spatial_chains_reject_a_revolute_only_jacobian() {
 #[test]
 fn every_mutant_is_rejected_by_some_theorem() {
     // The tests above name, for each mutant, a theorem that rejects it; this keeps the list complete.
-    let covered = [JacobianAxisOffByOne, PinvByTranspose, NoProjector, SwappedTaskOrder, UnrestrictedSecondTask, NoRankTolerance, VerticesOnly, EndEffectorGradient, UnnormalisedGradient];
+    let covered = [
+        JacobianAxisOffByOne,
+        PinvByTranspose,
+        NoProjector,
+        SwappedTaskOrder,
+        UnrestrictedSecondTask,
+        NoRankTolerance,
+        VerticesOnly,
+        EndEffectorGradient,
+        UnnormalisedGradient,
+        SkeletonWithoutKnees,
+        ClearanceJacobianAllRevolute,
+    ];
     for m in RedundancyMutant::ALL {
         assert!(covered.contains(&m), "{m:?} has no test showing a theorem rejects it");
     }

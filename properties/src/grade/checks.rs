@@ -3,7 +3,7 @@
 use super::run::{property, single};
 use super::{Check, Kind};
 use crate::strategies::exam::{ex2_case, ex4_case};
-use crate::strategies::{clearance_case, energy_case, pg_case, redundant_arm, robot_case, tp_case};
+use crate::strategies::{clearance_case, energy_case, pg_case, redundant_arm, robot_case, spatial_clearance_case, tp_case};
 use crate::submissions::Oracle;
 use crate::theorems::{clearance, dynamics, energy, ex2, kinematics, redundancy};
 
@@ -46,6 +46,9 @@ pub fn registry() -> Vec<Check> {
         check!(clearance_is_brute_force_minimum, EX1, "Redundancy", SelfConsistency, 1.0, 32, clearance_case(), clearance::clearance_is_brute_force_minimum, "H is the minimum distance over the skeleton minus r"),
         check!(clearance_gradient_matches_finite_differences, EX1, "Redundancy", SelfConsistency, 2.0, 32, clearance_case(), clearance::clearance_gradient_matches_finite_differences, "∇H matches central differences of the submission's own H"),
         check!(clearance_matches_oracle, EX1, "Redundancy", Differential, 1.0, 32, clearance_case(), clearance::clearance_matches_oracle, "H, P_m and ∇H equal the oracle's"),
+        check!(clearance_spatial_is_brute_force_minimum, EX1, "Redundancy", SelfConsistency, 1.0, 32, spatial_clearance_case(), clearance::clearance_is_brute_force_minimum, "on spatial R/P chains (links O_{i−1} → O_{i−1} + d_i z_{i−1} → O_i), H is the minimum distance over the skeleton minus r"),
+        check!(clearance_spatial_gradient_matches_finite_differences, EX1, "Redundancy", SelfConsistency, 1.0, 32, spatial_clearance_case(), clearance::clearance_gradient_matches_finite_differences, "on spatial R/P chains, ∇H matches central differences of the submission's own H"),
+        check!(clearance_spatial_matches_oracle, EX1, "Redundancy", Differential, 1.0, 32, spatial_clearance_case(), clearance::clearance_matches_oracle, "on spatial R/P chains, H, P_m and ∇H equal the oracle's"),
         check!(ex2_model_matches_oracle, EX2, "Ex2Model", Differential, 3.0, 48, ex2_case(), ex2::model_matches_oracle, "M, c and g equal the general DH model"),
         check!(ex2_factorization_is_christoffel, EX2, "Ex2Model", SelfConsistency, 2.0, 48, ex2_case(), ex2::factorization_is_christoffel, "S q̇ = c and Ṁ − 2S is skew-symmetric (Ṁ from the submission's own M)"),
         check!(ex2_regressor_is_valid_and_minimal, EX2, "Ex2Model", Differential, 3.0, 32, ex2_case(), ex2::regressor_is_valid_and_minimal, "Y a = τ with p = 6 independent columns"),

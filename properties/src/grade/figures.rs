@@ -61,6 +61,9 @@ impl Figure for TpCase {
 
 impl Figure for ClearanceCase {
     fn figure(&self, s: &(dyn Submission + Send + Sync)) -> Option<String> {
+        if !self.chain.is_planar() || self.obstacle.center[2] != 0.0 {
+            return None;
+        }
         let mut scene = Scene::with_arm("Clearance: closest points (oracle vs submission)", &self.chain, &self.q, Some(&self.obstacle)).ok()?;
         let clr = oracle::clearance::clearance(&self.chain, &self.q, &self.obstacle).ok()?;
         scene.points.push(([clr.closest.position[0], clr.closest.position[1]], "P_m (oracle)".into(), "#27ae60"));

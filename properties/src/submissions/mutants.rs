@@ -6,7 +6,7 @@ use super::Oracle;
 use crate::contract::{Answer, ClearanceAnswer, Dynamics, Redundancy, Unavailable};
 use faer::{Col, Mat, MatRef};
 use oracle::chain::{Chain, Joint};
-use oracle::clearance::{clearance, Obstacle};
+use oracle::clearance::{clearance, closest_on_segment, Obstacle};
 use oracle::dynamics::{RigidBody, Robot};
 use oracle::kinematics::{forward_kinematics, jacobian, LinkPoint};
 use oracle::vec3::Vec3;
@@ -32,10 +32,17 @@ pub enum RedundancyMutant {
     VerticesOnly,
     /// Jacobian column `j` built on axis `z_{j+1}` instead of `z_j` (a DH off-by-one).
     JacobianAxisOffByOne,
+    /// The skeleton as straight segments `O_{i−1} O_i`, without the knees
+    /// `K_i = O_{i−1} + d_i z_{i−1}` (right for a planar arm only); `H`, `P_m` and `∇H` from
+    /// those segments.
+    SkeletonWithoutKnees,
+    /// The clearance gradient's `J_m` built as if every joint were revolute
+    /// (`z_{j−1} × (P_m − O_{j−1})` for a prismatic joint too).
+    ClearanceJacobianAllRevolute,
 }
 
 impl RedundancyMutant {
-    pub const ALL: [RedundancyMutant; 9] = [
+    pub const ALL: [RedundancyMutant; 11] = [
         RedundancyMutant::JacobianAxisOffByOne,
         RedundancyMutant::PinvByTranspose,
         RedundancyMutant::NoRankTolerance,
@@ -45,6 +52,8 @@ impl RedundancyMutant {
         RedundancyMutant::EndEffectorGradient,
         RedundancyMutant::UnnormalisedGradient,
         RedundancyMutant::VerticesOnly,
+        RedundancyMutant::SkeletonWithoutKnees,
+        RedundancyMutant::ClearanceJacobianAllRevolute,
     ];
 }
 
@@ -156,6 +165,22 @@ impl Redundancy for RedundancyMutant {
                     closest_point: p.0,
                     gradient: grad_with(&jm, d.scale(1.0 / d.norm())),
                 };
+            }
+            RedundancyMutant::SkeletonWithoutKnees => {
+                let frames = forward_kinematics(chain, q)?;
+                let (link, p) = (1..frames.len())
+                    .map(|i| (i, closest_on_segment(frames[i - 1].pos, frames[i].pos, obstacle.center).1))
+                    .min_by(|a, b| (a.1 - obstacle.center).norm().total_cmp(&(b.1 - obstacle.center).norm()))
+                    .ok_or_else(|| Unavailable::Failed("a chain without links".into()))?;
+                let d = p - obstacle.center;
+                let local = frames[link].rot.tr_mul(p - frames[link].pos);
+                let jm = oracle::kinematics::point_jacobian(chain, q, LinkPoint { link, local })?;
+                answer = ClearanceAnswer { clearance: d.norm() - obstacle.radius, closest_point: p.0, gradient: grad_with(&jm, d.scale(1.0 / d.norm())) };
+            }
+            RedundancyMutant::ClearanceJacobianAllRevolute => {
+                let frames = forward_kinematics(chain, q)?;
+                let (p, link) = (c.closest.position, c.closest.point.link);
+                answer.gradient = Col::from_fn(chain.dof(), |j| if j < link { frames[j].z().cross(p - frames[j].pos).dot(u) } else { 0.0 });
             }
             _ => {}
         }
