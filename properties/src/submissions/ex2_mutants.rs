@@ -29,10 +29,12 @@ pub enum Ex2Mutant {
     BalancingWrongSide,
     /// Centrifugal/Coriolis sign flipped (`c → −c`, `S → −S`).
     CoriolisSign,
+    /// The regressor without its velocity terms: `Y(q, 0, q̈)` (right at rest only).
+    RegressorWithoutVelocityTerms,
 }
 
 impl Ex2Mutant {
-    pub const ALL: [Ex2Mutant; 10] = [
+    pub const ALL: [Ex2Mutant; 11] = [
         Ex2Mutant::GravityTextTypo,
         Ex2Mutant::RegressorTextTypo,
         Ex2Mutant::DesiredTorqueTextTypo,
@@ -43,6 +45,7 @@ impl Ex2Mutant {
         Ex2Mutant::CoefficientSign,
         Ex2Mutant::BalancingWrongSide,
         Ex2Mutant::CoriolisSign,
+        Ex2Mutant::RegressorWithoutVelocityTerms,
     ];
 }
 
@@ -59,6 +62,7 @@ impl Ex2Model for Ex2Mutant {
         Ok(a)
     }
     fn regressor(&self, p: &Ex2Parameters, q: [f64; 2], dq: [f64; 2], ddq: [f64; 2]) -> Answer<Mat<f64>> {
+        let dq = if *self == Ex2Mutant::RegressorWithoutVelocityTerms { [0.0; 2] } else { dq };
         let mut y = Oracle.regressor(p, q, dq, ddq)?;
         if *self == Ex2Mutant::RegressorTextTypo {
             y[(1, 1)] = official::regressor_y22_text(q, dq);
