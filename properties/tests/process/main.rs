@@ -32,7 +32,7 @@ fn the_oracle_over_the_protocol_scores_100_percent() {
     let out = Command::new(midterm()).args(["grade", "--cmd", &cmd]).env("MIDTERM_CASE_SCALE", "0.1").output().unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(text.contains("score 72.0 / 72.0 (100 %)"), "{text}");
+    assert!(text.contains("score 76.0 / 76.0 (100 %)"), "{text}");
 
     let schema = Schema::load("protocol.schema.json");
     let mut per_method: BTreeMap<String, usize> = BTreeMap::new();
@@ -83,7 +83,7 @@ fn a_garbage_or_crashing_child_fails_its_checks_and_the_report_is_written() {
             .unwrap();
         let text = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.success(), "the harness itself must not fail: {}", String::from_utf8_lossy(&out.stderr));
-        assert!(text.contains("score 0.0 / 72.0"), "{cmd}: {text}");
+        assert!(text.contains("score 0.0 / 76.0"), "{cmd}: {text}");
         assert!(text.contains("malformed JSON") || text.contains("exited"), "{cmd}: the report says why: {text}");
         let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
         assert_eq!(json["score"], 0.0);
@@ -275,7 +275,7 @@ fn the_python_example_gets_its_expected_partial_score() {
         .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(text.contains("score 18.0 / 72.0 (25 %): 13 passed, 13 failed, 18 not implemented, 0 errored"), "{text}");
+    assert!(text.contains("score 18.0 / 76.0 (24 %): 13 passed, 13 failed, 22 not implemented, 0 errored"), "{text}");
     let json: Value = serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
     assert_eq!(json["score"], 18.0);
     // The report's table: `name  status  points  time`.
@@ -309,7 +309,7 @@ fn the_python_example_gets_its_expected_partial_score() {
     ];
     assert_eq!(with_status("failed"), failed);
     let skipped = with_status("not implemented");
-    assert_eq!(skipped.len(), 18, "{skipped:?}");
+    assert_eq!(skipped.len(), 22, "{skipped:?}");
     for name in &skipped {
         assert!(
             name.starts_with("clearance_") || name.starts_with("ex2_") || name == "ex1_exam_answers" || name.starts_with("dynamics_s_") || name.contains("energy") || name.contains("kinetic") || name.contains("mdot") || name.contains("potential"),
