@@ -226,6 +226,8 @@ fn an_interrupted_run_reports_the_checks_done_and_is_marked_incomplete() {
     assert_eq!(report.to_gradescope()["extra_data"]["complete"], false);
 }
 
+use properties::contract::selection::{Selected, Selection, Unselected};
+
 /// The verdict of the registry's check `name` for `submission`, at the default settings.
 fn verdict_of(name: &str, submission: Shared) -> Verdict {
     let check = properties::grade::registry().into_iter().find(|c| c.name == name).expect("a check of the registry");
@@ -246,9 +248,6 @@ fn ex4_exam_answers_accept_any_torque_in_the_box_for_a_joint_at_rest() {
         at_rest: f64,
         moving: f64,
     }
-    impl properties::contract::Redundancy for BangBang {}
-    impl properties::contract::Dynamics for BangBang {}
-    impl properties::contract::Ex2Model for BangBang {}
     impl EnergyDecrease for BangBang {
         fn fastest_energy_decrease(&self, _: &Robot, _: &[f64], dq: &[f64], bounds: &[f64]) -> Answer<Vec<f64>> {
             Ok(dq.iter().zip(bounds).map(|(v, t)| if *v == 0.0 { self.at_rest * t } else { -self.moving * t * v.signum() }).collect())
@@ -259,7 +258,7 @@ fn ex4_exam_answers_accept_any_torque_in_the_box_for_a_joint_at_rest() {
     }
     oracle::init();
     for (at_rest, moving, passes) in [(0.0, 1.0, true), (-1.0, 1.0, true), (1.0, 1.0, true), (0.3, 1.0, true), (-2.0, 1.0, false), (0.0, 0.5, false), (0.0, -1.0, false)] {
-        let verdict = verdict_of("ex4_exam_answers", Arc::new(BangBang { at_rest, moving }));
+        let verdict = verdict_of("ex4_exam_answers", Arc::new(Selection::<_, Unselected, Unselected, Unselected, Selected>::new(BangBang { at_rest, moving })));
         assert_eq!(verdict == Verdict::Passed, passes, "τ_j = {at_rest}·T_j at rest, −{moving}·T_j sign q̇_j moving: {verdict:?}");
     }
 }
@@ -270,9 +269,6 @@ fn ex4_exam_answers_accept_any_torque_in_the_box_for_a_joint_at_rest() {
 fn equilibria_in_zero_to_two_pi_pass_as_the_contract_says() {
     use properties::contract::{Answer, Ex2Model, Ex2Parameters};
     struct ZeroToTwoPi;
-    impl properties::contract::Redundancy for ZeroToTwoPi {}
-    impl properties::contract::Dynamics for ZeroToTwoPi {}
-    impl properties::contract::EnergyDecrease for ZeroToTwoPi {}
     impl Ex2Model for ZeroToTwoPi {
         fn equilibria(&self, p: &Ex2Parameters) -> Answer<Vec<[f64; 2]>> {
             Ok(Oracle.equilibria(p)?.into_iter().map(|q| q.map(|x| x.rem_euclid(std::f64::consts::TAU))).collect())
@@ -281,7 +277,7 @@ fn equilibria_in_zero_to_two_pi_pass_as_the_contract_says() {
     oracle::init();
     let exam = oracle::exam::ex2::Ex2Fixture::exam().unwrap().parameters;
     assert!(Oracle.equilibria(&exam).unwrap().iter().flatten().any(|x| *x < 0.0), "the shift moves some angle");
-    assert_eq!(verdict_of("ex2_equilibria_are_complete", Arc::new(ZeroToTwoPi)), Verdict::Passed);
+    assert_eq!(verdict_of("ex2_equilibria_are_complete", Arc::new(Selection::<_, Unselected, Unselected, Selected, Unselected>::new(ZeroToTwoPi))), Verdict::Passed);
     let contract = include_str!("../src/contract/ex2.rs");
     assert!(contract.contains("compared modulo 2π") && !contract.contains("(−π, π]²"), "the contract states how equilibria are compared");
 }
