@@ -88,7 +88,8 @@ macro_rules! __grade_tests {
             pg_realises_primary_task, pg_secondary_term_in_null_space, pg_matches_oracle, tp_equals_pg_when_realisable,
             tp_realises_both_tasks_and_is_shorter, tp_second_task_least_squares, tp_bounded_for_rank_deficient_second_task,
             tp_matches_oracle, clearance_is_brute_force_minimum, clearance_gradient_matches_finite_differences,
-            clearance_matches_oracle, ex1_exam_answers);
+            clearance_matches_oracle, clearance_spatial_is_brute_force_minimum, clearance_spatial_gradient_matches_finite_differences,
+            clearance_spatial_matches_oracle, ex1_exam_answers);
     };
     (Ex2Model) => {
         $crate::__grade_check_tests!("Ex2Model", every_ex2model_check_has_a_test;
@@ -100,7 +101,8 @@ macro_rules! __grade_tests {
             dynamics_inertia_matrix_spd, dynamics_s_reproduces_c, dynamics_mdot_minus_2s_skew, dynamics_s_is_christoffel,
             dynamics_ne_equals_model, dynamics_ne0_at_rest_is_zero, dynamics_static_wrench, dynamics_wrench_in_motion,
             dynamics_gravity_is_potential_gradient, dynamics_kinetic_energy, dynamics_energy_balance, dynamics_energy_conserved,
-            dynamics_ne_matches_oracle, dynamics_m_matches_oracle, dynamics_g_matches_oracle, dynamics_j_matches_oracle,
+            dynamics_ne_matches_oracle, dynamics_m_matches_oracle, dynamics_g_matches_oracle, dynamics_energy_matches_oracle,
+            dynamics_j_matches_oracle,
             ex3_exam_answers);
     };
     (EnergyDecrease) => {

@@ -110,57 +110,18 @@ fn kinematics_theorems_reject_the_off_by_one_jacobian() {
 }
 
 // ---------------------------------------------------------------------------------------
-// Clearance of spatial chains (the oracle's theorems; the graded checks use planar arms, on
-// which these two mistakes are invisible, so they are not in the graded corpus).
+// Clearance of spatial chains: mistakes invisible on planar arms.
 // ---------------------------------------------------------------------------------------
 
-/// Spatial-chain clearance mistakes, each a wrapper around the oracle's answer.
-#[derive(Clone, Copy, Debug)]
-enum SpatialClearanceMutant {
-    /// The skeleton as straight segments `O_{i−1} O_i` (no knee `K_i`): right for a planar
-    /// arm only.
-    StraightSegments,
-    /// `J_m` built as if every joint were revolute (`z_{j−1} × (P_m − O_{j−1})`).
-    AllJointsRevolute,
-}
-
-impl properties::contract::Redundancy for SpatialClearanceMutant {
-    fn clearance(&self, chain: &oracle::chain::Chain, q: &[f64], o: &oracle::clearance::Obstacle) -> properties::contract::Answer<properties::contract::ClearanceAnswer> {
-        let mut answer = properties::submissions::Oracle.clearance(chain, q, o)?;
-        let frames = oracle::kinematics::frames(chain, q);
-        match self {
-            SpatialClearanceMutant::StraightSegments => {
-                let distance = frames
-                    .windows(2)
-                    .map(|w| {
-                        let (a, ab) = (w[0].pos, w[1].pos - w[0].pos);
-                        let len2 = ab.norm_squared();
-                        let t = if len2 > 0.0 { ((o.center - a).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
-                        (a + ab.scale(t) - o.center).norm()
-                    })
-                    .fold(f64::INFINITY, f64::min);
-                answer.clearance = distance - o.radius;
-            }
-            SpatialClearanceMutant::AllJointsRevolute => {
-                let c = oracle::clearance::clearance(chain, q, o).map_err(|e| properties::contract::Unavailable::Failed(e.to_string()))?;
-                let (p, link) = (c.closest.position, c.closest.point.link);
-                let u = (p - o.center).scale(1.0 / (p - o.center).norm());
-                answer.gradient = faer::Col::from_fn(chain.dof(), |j| if j < link { frames[j].z().cross(p - frames[j].pos).dot(u) } else { 0.0 });
-            }
-        }
-        Ok(answer)
-    }
-}
-
 #[test]
-fn brute_force_clearance_of_spatial_chains_rejects_straight_segments() {
-    let m = SpatialClearanceMutant::StraightSegments;
+fn brute_force_clearance_of_spatial_chains_rejects_a_skeleton_without_knees() {
+    let m = SkeletonWithoutKnees;
     assert_rejected("clearance_is_brute_force_minimum", m, falsify(spatial_clearance_case(), CASES, |c| clearance::clearance_is_brute_force_minimum(&m, c)));
 }
 
 #[test]
 fn finite_differences_on_spatial_chains_reject_a_revolute_only_jacobian() {
-    let m = SpatialClearanceMutant::AllJointsRevolute;
+    let m = ClearanceJacobianAllRevolute;
     assert_rejected(
         "clearance_gradient_matches_finite_differences",
         m,
@@ -171,7 +132,19 @@ fn finite_differences_on_spatial_chains_reject_a_revolute_only_jacobian() {
 #[test]
 fn every_mutant_is_rejected_by_some_theorem() {
     // The tests above name, for each mutant, a theorem that rejects it; this keeps the list complete.
-    let covered = [JacobianAxisOffByOne, PinvByTranspose, NoProjector, SwappedTaskOrder, UnrestrictedSecondTask, NoRankTolerance, VerticesOnly, EndEffectorGradient, UnnormalisedGradient];
+    let covered = [
+        JacobianAxisOffByOne,
+        PinvByTranspose,
+        NoProjector,
+        SwappedTaskOrder,
+        UnrestrictedSecondTask,
+        NoRankTolerance,
+        VerticesOnly,
+        EndEffectorGradient,
+        UnnormalisedGradient,
+        SkeletonWithoutKnees,
+        ClearanceJacobianAllRevolute,
+    ];
     for m in RedundancyMutant::ALL {
         assert!(covered.contains(&m), "{m:?} has no test showing a theorem rejects it");
     }
@@ -281,6 +254,16 @@ fn differential_checks_reject_data_and_convention_mistakes() {
     reject_all("inertia_matrix_matches_oracle", dynamics::inertia_matrix_matches_oracle, &[D::ComOffsetDropped, D::DiagonalInertiaMatrix]);
     reject_all("gravity_terms_match_oracle", dynamics::gravity_terms_match_oracle, &[D::ComOffsetDropped, D::GravitySignFlipped]);
     reject_all("jacobian_matches_oracle", dynamics::jacobian_matches_oracle, &[D::PrismaticJacobianAsRevolute]);
+    reject_all("energy_matches_oracle", dynamics::energy_matches_oracle, &[D::ComOffsetDropped, D::PotentialEnergyOffset]);
+}
+
+/// A potential energy with another reference is consistent with everything but the
+/// contract: `g = ∂U/∂q` and the energy balance accept it, only the oracle's `U` rejects it.
+#[test]
+fn offset_potential_energy_is_self_consistent() {
+    let m = D::PotentialEnergyOffset;
+    assert_eq!(falsify(robot_case(), CASES, |c| dynamics::gravity_terms_are_potential_gradient(&m, c)), Ok(None));
+    assert_eq!(falsify(robot_case(), 16, |c| dynamics::energy_conserved_in_free_motion(&m, c)), Ok(None));
 }
 
 /// The COM-free model is self-consistent (it is the exact model of another robot): every
@@ -322,6 +305,7 @@ fn killer(m: D) -> (&'static str, DynamicsTheorem) {
         D::NonChristoffelFactorization => ("mdot_minus_two_s_is_skew_symmetric", dynamics::mdot_minus_two_s_is_skew_symmetric),
         D::DiagonalInertiaMatrix => ("newton_euler_equals_model_terms", dynamics::newton_euler_equals_model_terms),
         D::PrismaticJacobianAsRevolute => ("jacobian_matches_oracle", dynamics::jacobian_matches_oracle),
+        D::PotentialEnergyOffset => ("energy_matches_oracle", dynamics::energy_matches_oracle),
     }
 }
 

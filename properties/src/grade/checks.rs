@@ -3,7 +3,7 @@
 use super::run::{property, single};
 use super::{Check, Kind};
 use crate::strategies::exam::{ex2_case, ex4_case};
-use crate::strategies::{clearance_case, energy_case, pg_case, redundant_arm, robot_case, tp_case};
+use crate::strategies::{clearance_case, energy_case, pg_case, redundant_arm, robot_case, spatial_clearance_case, tp_case};
 use crate::submissions::Oracle;
 use crate::theorems::{clearance, dynamics, energy, ex2, kinematics, redundancy};
 
@@ -46,6 +46,9 @@ pub fn registry() -> Vec<Check> {
         check!(clearance_is_brute_force_minimum, EX1, "Redundancy", SelfConsistency, 1.0, 32, clearance_case(), clearance::clearance_is_brute_force_minimum, "H is the minimum distance over the skeleton minus r"),
         check!(clearance_gradient_matches_finite_differences, EX1, "Redundancy", SelfConsistency, 2.0, 32, clearance_case(), clearance::clearance_gradient_matches_finite_differences, "∇H matches central differences of the submission's own H"),
         check!(clearance_matches_oracle, EX1, "Redundancy", Differential, 1.0, 32, clearance_case(), clearance::clearance_matches_oracle, "H, P_m and ∇H equal the oracle's"),
+        check!(clearance_spatial_is_brute_force_minimum, EX1, "Redundancy", SelfConsistency, 1.0, 32, spatial_clearance_case(), clearance::clearance_is_brute_force_minimum, "on spatial R/P chains (links O_{i−1} → O_{i−1} + d_i z_{i−1} → O_i), H is the minimum distance over the skeleton minus r"),
+        check!(clearance_spatial_gradient_matches_finite_differences, EX1, "Redundancy", SelfConsistency, 1.0, 32, spatial_clearance_case(), clearance::clearance_gradient_matches_finite_differences, "on spatial R/P chains, ∇H matches central differences of the submission's own H"),
+        check!(clearance_spatial_matches_oracle, EX1, "Redundancy", Differential, 1.0, 32, spatial_clearance_case(), clearance::clearance_matches_oracle, "on spatial R/P chains, H, P_m and ∇H equal the oracle's"),
         check!(ex2_model_matches_oracle, EX2, "Ex2Model", Differential, 3.0, 48, ex2_case(), ex2::model_matches_oracle, "M, c and g equal the general DH model"),
         check!(ex2_factorization_is_christoffel, EX2, "Ex2Model", SelfConsistency, 2.0, 48, ex2_case(), ex2::factorization_is_christoffel, "S q̇ = c and Ṁ − 2S is skew-symmetric (Ṁ from the submission's own M)"),
         check!(ex2_regressor_is_valid_and_minimal, EX2, "Ex2Model", Differential, 3.0, 32, ex2_case(), ex2::regressor_is_valid_and_minimal, "Y a = τ with p = 6 independent columns"),
@@ -68,13 +71,14 @@ pub fn registry() -> Vec<Check> {
         check!(dynamics_ne_matches_oracle, EX3, "Dynamics", Differential, 2.0, 64, robot_case(), dynamics::inverse_dynamics_matches_oracle, "NE with gravity and wrench equals the oracle's"),
         check!(dynamics_m_matches_oracle, EX3, "Dynamics", Differential, 1.0, 64, robot_case(), dynamics::inertia_matrix_matches_oracle, "M(q) equals the oracle's"),
         check!(dynamics_g_matches_oracle, EX3, "Dynamics", Differential, 1.0, 64, robot_case(), dynamics::gravity_terms_match_oracle, "g(q) equals the oracle's"),
+        check!(dynamics_energy_matches_oracle, EX3, "Dynamics", Differential, 1.0, 64, robot_case(), dynamics::energy_matches_oracle, "T and U equal the oracle's (U = −Σ m_i gᵀ p_ci, zero at the base origin)"),
         check!(dynamics_j_matches_oracle, EX3, "Dynamics", Differential, 1.0, 64, robot_case(), dynamics::jacobian_matches_oracle, "the geometric Jacobian equals the oracle's"),
         check!(ex4_bang_bang, EX4, "EnergyDecrease", SelfConsistency, 2.0, 64, ex4_case(), energy::bang_bang_minimises_energy_rate, "τ = −T sign q̇ minimises Ė = q̇ᵀτ in the box"),
         check!(ex4_half_gravity, EX4, "EnergyDecrease", SelfConsistency, 2.0, 64, ex4_case(), energy::half_gravity_minimises_energy_acceleration, "at rest τ = g/2 minimises Ë = −¼ gᵀM⁻¹g"),
         check!(ex4_energy_decreases_from_rest, EX4, "EnergyDecrease", SelfConsistency, 1.0, 32, ex4_case(), energy::energy_decreases_from_rest, "from rest with the chosen τ, E decreases as Ë t²/2"),
         Check { name: "ex1_exam_answers", topic: EXAM, contract: "Redundancy", claim: "the official numbers of Exercise 1 (q̇_PG, q̇_TP,A, q̇_TP,B, H, ∇H)", kind: Frozen, default_points: 3.0, run: |s, _| single(|| super::frozen::ex1(s)) },
         Check { name: "ex3_exam_answers", topic: EXAM, contract: "Dynamics", claim: "Exercise 3 on the PUMA 560: NE₀(q, 0, 0) = 0 in free space and Jᵀ F_e with the fixture's wrench", kind: Frozen, default_points: 2.0, run: |s, _| single(|| super::frozen::ex3(s)) },
-        Check { name: "ex4_exam_answers", topic: EXAM, contract: "EnergyDecrease", claim: "Exercise 4 at the fixture: τ = −T sign q̇ (0 at rest) and τ = g/2", kind: Frozen, default_points: 2.0, run: |s, _| single(|| super::frozen::ex4(s)) },
+        Check { name: "ex4_exam_answers", topic: EXAM, contract: "EnergyDecrease", claim: "Exercise 4 at the fixture: τ minimises Ė = q̇ᵀτ in the box (any τ_j in the box for q̇_j = 0) and τ = g/2 at rest", kind: Frozen, default_points: 2.0, run: |s, _| single(|| super::frozen::ex4(s)) },
     ]
 }
 
