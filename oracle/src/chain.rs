@@ -30,20 +30,29 @@ pub enum Joint {
 /// prismatic one); `d` is the offset of a prismatic joint (its full value for a revolute one).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DhLink {
+    /// Revolute or prismatic (`type = "R"` or `"P"` in a file).
     #[serde(rename = "type")]
     pub joint: Joint,
+    /// Twist `α_i` (rad): the angle from `z_{i−1}` to `z_i` about `x_i`.
     pub alpha: f64,
+    /// Link length `a_i` (m): the distance from `z_{i−1}` to `z_i` along `x_i`.
     pub a: f64,
+    /// Offset `d_i` (m) along `z_{i−1}`: constant of a revolute joint, added to `q_i` for a
+    /// prismatic one (default 0).
     #[serde(default)]
     pub d: f64,
+    /// Angle `θ_i` (rad) about `z_{i−1}`: offset added to `q_i` for a revolute joint,
+    /// constant of a prismatic one (default 0).
     #[serde(default)]
     pub theta: f64,
 }
 
 impl DhLink {
+    /// A revolute row: `θ_i = q_i + theta_offset`, constant `d_i = d`.
     pub fn revolute(alpha: f64, a: f64, d: f64, theta_offset: f64) -> Self {
         DhLink { joint: Joint::Revolute, alpha, a, d, theta: theta_offset }
     }
+    /// A prismatic row: `d_i = q_i + d_offset`, constant `θ_i = theta`.
     pub fn prismatic(alpha: f64, a: f64, d_offset: f64, theta: f64) -> Self {
         DhLink { joint: Joint::Prismatic, alpha, a, d: d_offset, theta }
     }
@@ -94,6 +103,7 @@ impl Chain {
         self.links.len()
     }
 
+    /// The DH rows of links `1..=n` (index `i − 1` holds link `i`).
     pub fn links(&self) -> &[DhLink] {
         &self.links
     }

@@ -32,11 +32,14 @@ use faer::{Col, Mat};
 /// A sphere (a circle for planar chains: centre with `z = 0`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Obstacle {
+    /// Centre `C` in the base frame (m).
     pub center: Vec3<f64>,
+    /// Radius `r ≥ 0` (m).
     pub radius: f64,
 }
 
 impl Obstacle {
+    /// An obstacle with finite centre and radius; [`OracleError::Physical`] for `r < 0`.
     pub fn new(center: Vec3<f64>, radius: f64) -> Result<Self> {
         ensure_finite("obstacle centre", &center.0)?;
         ensure_finite("obstacle radius", &[radius])?;
@@ -63,7 +66,8 @@ pub struct PieceClosest {
     pub distance: f64,
 }
 
-/// Clearance of a configuration.
+/// Closest points between the skeleton of a chain at one configuration and an obstacle,
+/// with the clearance `H`; positions in the base frame (m).
 #[derive(Clone, Debug)]
 pub struct Clearance {
     /// For each link `1..=n`, its closest point (the best of its pieces).

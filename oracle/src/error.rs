@@ -7,41 +7,100 @@ use thiserror::Error;
 pub enum OracleError {
     /// A number in the input is NaN or infinite.
     #[error("non-finite value in {what}: {value}")]
-    NonFinite { what: String, value: f64 },
+    NonFinite {
+        /// The input that holds it.
+        what: String,
+        /// The first non-finite entry.
+        value: f64,
+    },
     /// A vector or matrix has the wrong size.
     #[error("wrong shape for {what}: expected {expected}, got {got}")]
-    Shape { what: String, expected: String, got: String },
+    Shape {
+        /// The vector, matrix or index concerned.
+        what: String,
+        /// The required size (or range).
+        expected: String,
+        /// The size given.
+        got: String,
+    },
     /// Physically meaningless data (negative mass, inertia violating the triangle inequality …).
     #[error("physically invalid {what}: {why}")]
-    Physical { what: String, why: String },
+    Physical {
+        /// The object refused (a link, the obstacle, the damping …).
+        what: String,
+        /// The violated condition, with the numbers.
+        why: String,
+    },
     /// A matrix that must have full rank (or bounded condition number) does not.
     #[error(
         "{what} is singular or ill-conditioned: smallest singular value {sigma_min:.3e} \
          (largest {sigma_max:.3e}, condition bound {max_condition:.1e})"
     )]
-    Singular { what: String, sigma_min: f64, sigma_max: f64, max_condition: f64 },
+    Singular {
+        /// The matrix (e.g. `task Jacobian`).
+        what: String,
+        /// Its smallest singular value.
+        sigma_min: f64,
+        /// Its largest singular value.
+        sigma_max: f64,
+        /// The accepted bound on `σ_max/σ_min`.
+        max_condition: f64,
+    },
     /// Singular values fall between the zero tolerance and the conditioning bound, so the
     /// numerical rank is ambiguous.
     #[error(
         "{what} has an ambiguous numerical rank: singular value {sigma:.3e} lies between the \
          zero tolerance {zero_tol:.3e} and the smallest trusted value {trusted:.3e}"
     )]
-    AmbiguousRank { what: String, sigma: f64, zero_tol: f64, trusted: f64 },
+    AmbiguousRank {
+        /// The matrix (e.g. `J_2 P_1`).
+        what: String,
+        /// The first singular value in the ambiguous band (for the base parameters, a
+        /// ratio `|R_kk|/|R_00|` of the pivoted QR).
+        sigma: f64,
+        /// The zero tolerance: values at or below it are zero (`zero_rtol · s`).
+        zero_tol: f64,
+        /// The smallest trusted value: values at or above it are inverted
+        /// (`s / max_condition`).
+        trusted: f64,
+    },
     /// The closest point between robot and obstacle is not unique, so `∇H` does not exist.
     #[error("closest point is not unique: {why}")]
-    NonUniqueClosestPoint { why: String },
-    /// A decomposition failed to converge.
+    NonUniqueClosestPoint {
+        /// The tied points and their distance, or `P_m = C`.
+        why: String,
+    },
+    /// A computation failed: a decomposition did not converge, a result overflowed or is NaN,
+    /// or a check of the result (a residual bound) was not met.
     #[error("numerical failure in {what}: {why}")]
-    Numerical { what: String, why: String },
+    Numerical {
+        /// The computation or result concerned.
+        what: String,
+        /// The reason, with the numbers.
+        why: String,
+    },
     /// A number outside the range in which the computation stays finite and exact to
     /// round-off (the accepted range is in the message).
     #[error("{what} = {} is out of range: accepted {range}", short(*value))]
-    OutOfRange { what: String, value: f64, range: String },
+    OutOfRange {
+        /// The quantity, with its index when it is a vector entry (`v_e[1]`).
+        what: String,
+        /// The value given.
+        value: f64,
+        /// The accepted range, with its unit (`|x| ≤ 1e6 m/s`).
+        range: String,
+    },
     /// A fixture or JSON document could not be read.
     #[error("cannot read {what}: {why}")]
-    Parse { what: String, why: String },
+    Parse {
+        /// The file name or document (never its content).
+        what: String,
+        /// Position, key and reason.
+        why: String,
+    },
 }
 
+/// The oracle's result type, with [`OracleError`].
 pub type Result<T> = std::result::Result<T, OracleError>;
 
 /// Checks that every number is finite.

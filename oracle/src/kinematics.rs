@@ -20,11 +20,15 @@ use faer::{Mat, MatMut};
 /// A rigid transform: frame orientation `rot` and origin `pos`, both in the base frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pose<T> {
+    /// Rotation: its columns are the frame's axes `x, y, z` (`⁰R_i` in [`frames`];
+    /// `ⁱ⁻¹R_i` for a single [`dh_transform`]).
     pub rot: Mat3<T>,
+    /// Origin of the frame (m; `p_i` in base coordinates in [`frames`]).
     pub pos: Vec3<T>,
 }
 
 impl<T: Real> Pose<T> {
+    /// The base frame itself: `R = I`, `p = 0`.
     pub fn identity() -> Self {
         Pose { rot: Mat3::identity(), pos: Vec3::zero() }
     }
@@ -77,7 +81,9 @@ pub fn forward_kinematics(chain: &Chain, q: &[f64]) -> Result<Vec<Pose<f64>>> {
 /// `local` in that frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LinkPoint {
+    /// Index `k` of the link (and of its frame `k`) the point moves with; 0 is the base.
     pub link: usize,
+    /// Coordinates of the point in frame `k` (m).
     pub local: Vec3<f64>,
 }
 
@@ -152,7 +158,8 @@ pub fn rows(j: &Mat<f64>, rows: std::ops::Range<usize>) -> Mat<f64> {
     j.subrows(rows.start, rows.len()).to_owned()
 }
 
-/// Checks a vector has length `n` and finite entries, returning it as a [`Vec3`] for `n = 3`.
+/// `v` as a [`Vec3`]: [`OracleError::Shape`] unless it has 3 entries,
+/// [`OracleError::NonFinite`] unless they are finite.
 pub fn vec3_from(what: &str, v: &[f64]) -> Result<Vec3<f64>> {
     ensure_len(what, 3, v.len())?;
     ensure_finite(what, v)?;

@@ -200,7 +200,9 @@ pub fn projected_gradient(j: MatRef<'_, f64>, v: &Col<f64>, alpha: f64, grad: &C
 /// One task of a priority stack: `J_i q̇ = v_i`.
 #[derive(Clone, Debug)]
 pub struct Task {
+    /// Task Jacobian `J_i` (`m_i×n`).
     pub jacobian: Mat<f64>,
+    /// Desired task velocity `v_i` (`m_i`).
     pub velocity: Col<f64>,
 }
 

@@ -22,16 +22,24 @@ use serde::Deserialize;
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LinkSpec {
+    /// `type = "R"` (revolute) or `"P"` (prismatic).
     #[serde(rename = "type")]
     pub joint: Joint,
+    /// Twist `α_i` (rad, or `"pi/2"`), as [`DhLink::alpha`].
     pub alpha: Angle,
+    /// Link length `a_i` (m), as [`DhLink::a`].
     pub a: f64,
+    /// Offset `d_i` (m) along `z_{i−1}`, as [`DhLink::d`] (default 0).
     #[serde(default)]
     pub d: f64,
+    /// Angle `θ_i` (rad, or `"pi/2"`) about `z_{i−1}`, as [`DhLink::theta`] (default 0).
     #[serde(default = "zero_angle")]
     pub theta: Angle,
+    /// Mass `m_i` (kg).
     pub mass: f64,
+    /// Centre of mass `ⁱr_ci` in frame `i` (m).
     pub com: [f64; 3],
+    /// Inertia `ⁱI_ci` about the centre of mass, in frame-`i` axes (kg·m², rows).
     pub inertia: [[f64; 3]; 3],
 }
 
@@ -43,7 +51,9 @@ fn zero_angle() -> Angle {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RobotSpec {
+    /// Gravity acceleration `g` in the base frame (m/s², e.g. `[0, 0, -9.81]`).
     pub gravity: [f64; 3],
+    /// Links `1..=n`, base to tip.
     pub links: Vec<LinkSpec>,
     /// Accept physically inconsistent inertias with warnings instead of an error.
     #[serde(default)]

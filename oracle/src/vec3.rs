@@ -17,9 +17,11 @@ pub struct Vec3<T>(pub [T; 3]);
 pub struct Mat3<T>(pub [[T; 3]; 3]);
 
 impl<T: Real> Vec3<T> {
+    /// `(x, y, z)`.
     pub fn new(x: T, y: T, z: T) -> Self {
         Vec3([x, y, z])
     }
+    /// `(0, 0, 0)`.
     pub fn zero() -> Self {
         let z = T::from(0.0);
         Vec3([z, z, z])
@@ -28,6 +30,7 @@ impl<T: Real> Vec3<T> {
     pub fn lift(v: Vec3<f64>) -> Self {
         Vec3(v.0.map(T::from))
     }
+    /// Scalar product `selfᵀ o`.
     pub fn dot(self, o: Self) -> T {
         self.0[0] * o.0[0] + self.0[1] * o.0[1] + self.0[2] * o.0[2]
     }
@@ -37,12 +40,15 @@ impl<T: Real> Vec3<T> {
         let [x, y, z] = o.0;
         Vec3([b * z - c * y, c * x - a * z, a * y - b * x])
     }
+    /// `s · self`.
     pub fn scale(self, s: T) -> Self {
         Vec3(self.0.map(|x| x * s))
     }
+    /// `‖self‖²`.
     pub fn norm_squared(self) -> T {
         self.dot(self)
     }
+    /// Euclidean norm `‖self‖`.
     pub fn norm(self) -> T {
         self.norm_squared().sqrt()
     }
@@ -53,22 +59,27 @@ impl<T: Real> Vec3<T> {
 }
 
 impl Vec3<f64> {
+    /// Whether every component is finite.
     pub fn is_finite(&self) -> bool {
         self.0.iter().all(|x| x.is_finite())
     }
 }
 
 impl<T: Real> Mat3<T> {
+    /// The identity `I₃`.
     pub fn identity() -> Self {
         let (o, z) = (T::from(1.0), T::from(0.0));
         Mat3([[o, z, z], [z, o, z], [z, z, o]])
     }
+    /// Lifts an `f64` matrix to the scalar type.
     pub fn lift(m: Mat3<f64>) -> Self {
         Mat3(m.0.map(|r| r.map(T::from)))
     }
+    /// Column `j` (0-based); for a rotation `⁰R_i`, axis `j` of frame `i` in base coordinates.
     pub fn col(&self, j: usize) -> Vec3<T> {
         Vec3([self.0[0][j], self.0[1][j], self.0[2][j]])
     }
+    /// `selfᵀ` (the inverse of a rotation).
     pub fn transpose(&self) -> Self {
         let m = &self.0;
         Mat3([
@@ -91,6 +102,7 @@ impl<T: Real> Mat3<T> {
     pub fn similarity(&self, s: &Mat3<T>) -> Mat3<T> {
         *self * *s * self.transpose()
     }
+    /// The real parts.
     pub fn value(&self) -> Mat3<f64> {
         Mat3(self.0.map(|r| r.map(|x| x.value())))
     }
