@@ -55,7 +55,9 @@ pub enum Issue {
 pub struct Warning {
     /// The link (1-based) the body belongs to, when known.
     pub link: Option<usize>,
+    /// Which condition is violated.
     pub issue: Issue,
+    /// The violated condition with the numbers (principal moments in kg·m²).
     pub message: String,
 }
 

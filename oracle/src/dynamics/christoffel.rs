@@ -1,5 +1,5 @@
 //! Exact derivatives of the inertia matrix by forward-mode automatic differentiation
-//! (the CRBA and Newton–Euler run on [`Dual64`]; no finite differences), the Christoffel
+//! (the CRBA and Newton–Euler run on [`Dual64`](num_dual::Dual64); no finite differences), the Christoffel
 //! symbols of the first kind and the factorization `c(q, q̇) = S(q, q̇) q̇`.
 //!
 //! ```text
@@ -72,6 +72,7 @@ pub struct ChristoffelSymbols {
 }
 
 impl ChristoffelSymbols {
+    /// Number of joints `n` (each index runs over `0..n`).
     pub fn dof(&self) -> usize {
         self.n
     }

@@ -23,7 +23,9 @@ use crate::vec3::Vec3;
 /// The energies of a state `(q, q̇)` (J).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Energy {
+    /// Kinetic energy `T = ½ q̇ᵀ M(q) q̇`.
     pub kinetic: f64,
+    /// Potential energy `U = −Σ_i m_i gᵀ p_ci(q)`, zero reference at the base origin.
     pub potential: f64,
     /// `kinetic + potential`.
     pub total: f64,

@@ -2,7 +2,7 @@
 //! body algorithm (CRBA), and `c`, `g` as special calls of Newton–Euler.
 //!
 //! **CRBA.** `C_i` is the composite inertia of links `i..n` about `O_{i−1}`, in frame-`i`
-//! axes, as parameters `(m, h, I)` (see [`InertialParameters`]):
+//! axes, as parameters `(m, h, I)` (see [`InertialParameters`](super::InertialParameters)):
 //!
 //! ```text
 //! C_i = shift_{r_i}( π_i + rotate_{ⁱR_{i+1}}(C_{i+1}) )

@@ -19,11 +19,11 @@
 //! | [`body`] | [`RigidBody`], physical-consistency checks, standard parameters |
 //! | [`robot`] | [`Robot`] = chain + bodies + gravity |
 //! | [`newton_euler`] | `NE_α(q, q̇, q̈; F_e)` |
-//! | [`inertia_matrix`] | `M(q)` by CRBA, `g(q)`, `c(q, q̇)` |
+//! | [`inertia_matrix`](mod@inertia_matrix) | `M(q)` by CRBA, `g(q)`, `c(q, q̇)` |
 //! | [`christoffel`] | `∂M/∂q_k`, `Ṁ`, `Γ_ijk` (exact, AD), `S(q, q̇)` |
 //! | [`coriolis`] | `S(q, q̇)` in `O(n²)` (Echeandia–Wensing) |
-//! | [`energy`] | `T`, `U`, `E`, `∂U/∂q` |
-//! | [`simulate`] | forward dynamics, RK4 |
+//! | [`energy`](mod@energy) | `T`, `U`, `E`, `∂U/∂q` |
+//! | [`simulate`](mod@simulate) | forward dynamics, RK4 |
 
 pub mod body;
 pub mod christoffel;

@@ -1,7 +1,9 @@
 //! Recursive Newton–Euler inverse dynamics `τ = NE_α(q, q̇, q̈)` (with an optional
 //! end-effector wrench), in the notation of the exam: `NE` with gravity, `NE_0` without.
 //!
-//! Every quantity of link `i` is expressed in its own frame `i` (see [`LinkFrame`]).
+//! Every quantity of link `i` is expressed in its own frame `i`; `R = ⁱ⁻¹R_i`,
+//! `r = ⁱ(O_i − O_{i−1}) = (a, d sin α, d cos α)` and `z = ⁱz_{i−1} = (0, sin α, cos α)` come
+//! from the DH row of link `i`.
 //!
 //! **Forward recursion** (`ω_0 = ω̇_0 = 0`, `a_0 = −g`: gravity enters as a fictitious
 //! upward acceleration of the base; `a_i` is the acceleration of the origin `O_i`):

@@ -31,8 +31,11 @@ impl std::fmt::Debug for Robot {
 /// The serialised form of a [`Robot`].
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RobotData {
+    /// The DH chain.
     pub chain: Chain,
+    /// `bodies[i−1]`: the body of link `i`, in frame `i`.
     pub bodies: Vec<RigidBody>,
+    /// Gravity acceleration in the base frame (m/s²).
     pub gravity: [f64; 3],
 }
 
@@ -91,9 +94,11 @@ impl Robot {
         ))
     }
 
+    /// The DH chain.
     pub fn chain(&self) -> &Chain {
         &self.chain
     }
+    /// `bodies()[i−1]`: the body of link `i`, in frame `i`.
     pub fn bodies(&self) -> &[RigidBody] {
         &self.bodies
     }

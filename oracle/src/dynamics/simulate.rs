@@ -44,8 +44,11 @@ fn forward_dynamics_unchecked(
 /// A sampled trajectory: `q[k]`, `dq[k]` at time `time[k] = k dt` (`steps + 1` samples).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trajectory {
+    /// Sample times `k dt` (s).
     pub time: Vec<f64>,
+    /// Joint positions `q(t_k)` (rad or m).
     pub q: Vec<Vec<f64>>,
+    /// Joint velocities `q̇(t_k)` (rad/s or m/s).
     pub dq: Vec<Vec<f64>>,
 }
 
