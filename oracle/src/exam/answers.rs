@@ -8,11 +8,17 @@ use serde::Serialize;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Value {
+    /// A number (JSON number).
     Scalar(f64),
+    /// A vector (JSON array).
     Vector(Vec<f64>),
+    /// A matrix as its rows (JSON array of arrays).
     Matrix(Vec<Vec<f64>>),
+    /// A count or rank.
     Integer(i64),
+    /// A yes/no finding (JSON `true`/`false`).
     Bool(bool),
+    /// A formula or a sentence; printed line by line.
     Text(String),
 }
 
@@ -50,14 +56,17 @@ impl From<String> for Value {
 /// An ordered list of named answers with one-line descriptions.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Answers {
+    /// `(name, description, value)` in the order pushed; names are the JSON keys.
     pub items: Vec<(String, String, Value)>,
 }
 
 impl Answers {
+    /// Appends the answer `name` (its key) with a one-line description.
     pub fn push(&mut self, name: &str, description: &str, value: impl Into<Value>) {
         self.items.push((name.to_string(), description.to_string(), value.into()));
     }
 
+    /// The value of the first answer called `name`.
     pub fn get(&self, name: &str) -> Option<&Value> {
         self.items.iter().find(|(n, _, _)| n == name).map(|(_, _, v)| v)
     }

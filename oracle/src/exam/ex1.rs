@@ -33,11 +33,15 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ex1Fixture {
+    /// `[robot]`: the planar arm.
     pub robot: PlanarRobot,
+    /// `[obstacle]`: the circle `𝒪`.
     pub obstacle: CircleObstacle,
+    /// `[task]`: configuration, end-effector velocity and gains.
     pub task: Ex1Task,
 }
 
+/// The planar nR arm of Exercise 1 (the exam's: three unit links), as [`Chain::planar`].
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlanarRobot {
@@ -45,6 +49,7 @@ pub struct PlanarRobot {
     pub link_lengths: Vec<f64>,
 }
 
+/// The circular obstacle `𝒪` in the plane of the arm (the exam's: `C = (0, 2)`, `r = 0.5`).
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct CircleObstacle {
@@ -54,18 +59,22 @@ pub struct CircleObstacle {
     pub radius: f64,
 }
 
+/// The configuration, the primary task and the gains of items i) and ii).
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ex1Task {
-    /// Configuration `q₀` (rad).
+    /// Configuration `q₀` (rad, or `"pi/2"`; the exam's `(0, π/2, −π/2)`), one per link.
     pub q0: Vec<Angle>,
     /// Desired end-effector velocity `v_e = (ẋ, ẏ)` (m/s), `|ẋ|, |ẏ| ≤ 1e6`.
     pub ve: Vec<f64>,
-    /// PG step `α₁`, `|α₁| ≤ 1e6`.
+    /// PG step `α₁` (the MATLAB `alfa1`) in `q̇ = J_e# v_e + α₁ P_e (gradient_scale · ∇H)`,
+    /// `|α₁| ≤ 1e6`.
     pub alpha1: f64,
     /// Case B gain `α₂` in `v_m,B = α₂ (1 − r/‖P_m − C‖)(P_m − C)`, `|α₂| ≤ 1e6`.
     pub alpha2: f64,
-    /// Scaling of the exact `∇H` in the PG step (the exam uses ½), `|gradient_scale| ≤ 1e6`.
+    /// Scaling of the exact `∇H` in the PG step: the exam's ½ on
+    /// `nablaH = 0.5·J_mᵀ(P_m − C)/‖P_m − C‖` (README, "Gradient scaling"),
+    /// `|gradient_scale| ≤ 1e6`.
     pub gradient_scale: f64,
 }
 
@@ -85,6 +94,7 @@ impl Ex1Fixture {
         Ok(f)
     }
 
+    /// `q₀` in radians.
     pub fn q0(&self) -> Vec<f64> {
         self.task.q0.iter().map(|a| a.0).collect()
     }
@@ -129,15 +139,22 @@ impl Ex1Fixture {
 /// Every quantity the official MATLAB prints, plus the facts that answer item ii).
 #[derive(Clone, Debug)]
 pub struct Ex1Solution {
+    /// Configuration `q₀` (rad).
     pub q0: Vec<f64>,
+    /// End-effector position `P_e = (x, y)` (m), base frame.
     pub pe: Col<f64>,
+    /// Closest robot point `P_m` on the skeleton (m; the exam's `(1, 1)`).
     pub pm: Col<f64>,
-    /// Closest obstacle point `O_m`.
+    /// Closest obstacle point `O_m = C + r (P_m − C)/‖P_m − C‖` (m).
     pub om: Col<f64>,
     /// Link (1-based) whose skeleton holds `P_m`.
     pub pm_link: usize,
+    /// End-effector Jacobian `J_e` (`2×n`, rows `x, y`).
     pub je: Mat<f64>,
+    /// Jacobian `J_m` (`2×n`, rows `x, y`) of `P_m` held fixed on its link: zero columns
+    /// after that link.
     pub jm: Mat<f64>,
+    /// Clearance `H = ‖P_m − C‖ − r` (m; the exam's `√2 − ½`).
     pub clearance: f64,
     /// The radius `r` (for the contact note).
     pub radius: f64,
@@ -147,28 +164,43 @@ pub struct Ex1Solution {
     pub grad_h: Col<f64>,
     /// The exam's `nablaH = gradient_scale · ∇H`.
     pub nabla_h: Col<f64>,
+    /// Pseudoinverse `J_e#` (`n×2`).
     pub je_pinv: Mat<f64>,
+    /// `q̇_PG = J_e# v_e + α₁ P_e nablaH` (rad/s).
     pub dq_pg: Col<f64>,
+    /// `J_e q̇_PG` (m/s; equals `v_e`).
     pub ve_check_pg: Col<f64>,
+    /// `v_m = J_m q̇_PG` (m/s), also the second-task velocity of case A.
     pub vm: Col<f64>,
+    /// Null-space projector `P_e = I − J_e# J_e` (`n×n`).
     pub pe_projector: Mat<f64>,
+    /// `q̇_TP,A`: Task Priority with `v₂ = v_m` (rad/s).
     pub dq_tp_a: Col<f64>,
+    /// `J_e q̇_TP,A` (m/s).
     pub ve_check_a: Col<f64>,
+    /// `J_m q̇_TP,A` (m/s).
     pub vm_check_a: Col<f64>,
+    /// Case B second-task velocity `v_m,B = α₂ (1 − r/‖P_m − C‖)(P_m − C)` (m/s).
     pub vm_b: Col<f64>,
+    /// `q̇_TP,B`: Task Priority with `v₂ = v_m,B` (rad/s).
     pub dq_tp_b: Col<f64>,
+    /// `J_e q̇_TP,B` (m/s).
     pub ve_check_b: Col<f64>,
+    /// `J_m q̇_TP,B` (m/s).
     pub vm_check_b: Col<f64>,
+    /// Second-task residual `v_m,B − J_m q̇_TP,B` (m/s).
     pub vm_error_b: Col<f64>,
     /// Rank of `J_m P_e`.
     pub rank_jm_pe: usize,
     /// `‖(I − B#B) P_e ∇H‖` with `B = J_m P_e`: zero iff TP with `v_m = J_m q̇_PG` returns `q̇_PG`.
     pub hypothesis_residual: f64,
-    /// Cosine of the angle between `q̇_TP,A` and `q̇_PG`, and between `q̇_TP,B` and `q̇_PG`.
+    /// Cosine of the angle between `q̇_TP,A` and `q̇_PG`.
     pub cos_a: f64,
+    /// Cosine of the angle between `q̇_TP,B` and `q̇_PG`.
     pub cos_b: f64,
-    /// `‖q̇_TP,A − q̇_PG‖`, `‖q̇_TP,B − q̇_PG‖`.
+    /// `‖q̇_TP,A − q̇_PG‖` (rad/s).
     pub diff_a: f64,
+    /// `‖q̇_TP,B − q̇_PG‖` (rad/s).
     pub diff_b: f64,
     /// Least-squares residual of the second task in case B over all `q̇` with `J_e q̇ = v_e`
     /// (computed from the optimality conditions independently of the TP formula).

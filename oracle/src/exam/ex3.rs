@@ -26,8 +26,12 @@ struct Ex3File {
 /// The data of Exercise 3: a robot, a configuration and a wrench.
 #[derive(Clone, Debug)]
 pub struct Ex3Fixture {
+    /// The robot, read from the file the fixture's `robot` key names (the exam's PUMA 560).
     pub robot: RobotSpec,
+    /// Configuration `q` (rad; the exam's Corke `qn = (0, π/4, π, 0, π/4, 0)`).
     pub q: Vec<f64>,
+    /// `F_e = (f_x, f_y, f_z, μ_x, μ_y, μ_z)` (N, N·m): the wrench the end-effector exerts
+    /// on the environment, base frame, moment about the origin of frame `n`.
     pub wrench: Vec<f64>,
 }
 
@@ -44,10 +48,12 @@ impl Ex3Fixture {
         Ok(f)
     }
 
+    /// The exam's fixture, `fixtures/ex3.toml`.
     pub fn exam() -> Result<Self> {
         Self::read(&super::fixture::fixtures_dir().join("ex3.toml"))
     }
 
+    /// Checks that `q` has one finite entry per joint and the wrench six finite entries.
     pub fn validate(&self) -> Result<()> {
         let chain = self.robot.chain()?;
         chain.check_joints("q", &self.q)?;
@@ -59,8 +65,11 @@ impl Ex3Fixture {
 /// The answers of Exercise 3.
 #[derive(Clone, Debug)]
 pub struct Ex3Solution {
+    /// The physical inconsistencies of a lenient robot file (PUMA 560: links 1 and 3).
     pub warnings: Vec<Warning>,
+    /// Geometric Jacobian `J(q)` (`6×n`, linear rows first, base frame).
     pub jacobian: Mat<f64>,
+    /// Singular values of `J(q)`, non-increasing.
     pub singular_values: Vec<f64>,
     /// `NE₀(q, 0, 0)` in free space.
     pub free_space: Vec<f64>,
@@ -72,6 +81,8 @@ pub struct Ex3Solution {
     pub gravity: Vec<f64>,
 }
 
+/// Solves Exercise 3: `NE₀(q, 0, 0)` without and with the wrench, and `Jᵀ F_e`;
+/// [`OracleError::Singular`] when a 6-joint robot has `σ_min(J) < 1e-6 σ_max(J)`.
 pub fn solve(f: &Ex3Fixture) -> Result<Ex3Solution> {
     f.validate()?;
     let (robot, warnings) = f.robot.robot()?;
@@ -97,6 +108,7 @@ fn col(v: &[f64]) -> Col<f64> {
 }
 
 impl Ex3Solution {
+    /// Every answer, named for the JSON output and snapshots.
     pub fn answers(&self) -> Answers {
         let mut a = Answers::default();
         let warnings = if self.warnings.is_empty() { "none".to_string() } else { self.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>().join("\n") };

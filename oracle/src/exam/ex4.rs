@@ -37,16 +37,21 @@ struct Ex4File {
     rest: RestState,
 }
 
+/// `[moving]`: the state `(q₀, q̇₀)`, `q̇₀ ≠ 0`, of item i).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MovingState {
+    /// `q₀` (rad, or `"pi/4"`).
     pub q: Vec<Angle>,
+    /// `q̇₀` (rad/s), `|q̇_i| ≤ 1e6`; a zero entry is a joint at rest.
     pub dq: Vec<f64>,
 }
 
+/// `[rest]`: the configuration `q₀` of item ii), where the robot is at rest (`q̇₀ = 0`).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RestState {
+    /// `q₀` (rad, or `"pi/4"`), with `g(q₀) ≠ 0` by the exercise's hypothesis.
     pub q: Vec<Angle>,
 }
 
@@ -58,10 +63,17 @@ struct ParametersOnly {
 /// The data of Exercise 4.
 #[derive(Clone, Debug)]
 pub struct Ex4Fixture {
+    /// The robot of Exercise 2: inline `[parameters]`, or those of the Exercise-2 fixture
+    /// named by `robot`.
     pub parameters: Ex2Parameters,
+    /// Margin factor `k` of the bounds `T_i = k · max_q |g_i(q)|` (the exam's 5),
+    /// `1 ≤ k ≤ 1e6`.
     pub margin: f64,
+    /// `q₀` of item i) (rad).
     pub moving_q: Vec<f64>,
+    /// `q̇₀` of item i) (rad/s).
     pub moving_dq: Vec<f64>,
+    /// `q₀` of item ii), at rest (rad).
     pub rest_q: Vec<f64>,
 }
 
@@ -93,6 +105,7 @@ impl Ex4Fixture {
         Ok(f)
     }
 
+    /// The exam's fixture, `fixtures/ex4.toml` (the robot of `fixtures/ex2.toml`).
     pub fn exam() -> Result<Self> {
         Self::read(&super::fixture::fixtures_dir().join("ex4.toml"))
     }
@@ -119,6 +132,7 @@ impl Ex4Fixture {
             .expect("plain data serialises")
     }
 
+    /// Checks the robot (as [`ex2::robot`]), the shapes, finiteness and the accepted ranges.
     pub fn validate(&self) -> Result<()> {
         ex2::robot(&self.parameters)?;
         ensure_finite("margin", &[self.margin])?;
@@ -207,29 +221,41 @@ pub fn energy_decrease_at_rest(robot: &Robot, q: &[f64], bounds: &[f64]) -> Resu
 /// The answers of Exercise 4.
 #[derive(Clone, Debug)]
 pub struct Ex4Solution {
+    /// `max_q |g_i(q)|` per joint (N·m), by [`max_abs_gravity`].
     pub max_abs_gravity: Vec<f64>,
+    /// Torque bounds `T_i = margin · max_q |g_i(q)|` (N·m).
     pub bounds: Vec<f64>,
-    /// i) `τ = −T sign q̇` (0 for joints at rest) and the resulting `Ė = q̇ᵀτ`.
+    /// i) `τ_i = −T_i sign q̇_i`, 0 for a joint at rest (N·m).
     pub bang_bang: Vec<f64>,
+    /// i) `Ė = q̇ᵀτ = −Σ T_j |q̇_j|` (W).
     pub energy_rate: f64,
-    /// ii) `τ = g(q₀)/2`, `q̈`, and `Ë = q̈ᵀτ`, `T̈ = q̈ᵀMq̈`, `Ü = gᵀq̈`.
+    /// ii) `g(q₀)` (N·m).
     pub gravity_at_rest: Vec<f64>,
+    /// ii) `τ = g(q₀)/2` (N·m).
     pub half_gravity: Vec<f64>,
+    /// ii) `q̈ = M⁻¹(q₀)(τ − g(q₀))` at rest under `τ = g/2` (rad/s²).
     pub acceleration_at_rest: Vec<f64>,
+    /// ii) `Ë = q̈ᵀτ = −¼ gᵀM⁻¹g` (W/s).
     pub energy_second_derivative: f64,
+    /// ii) `T̈ = q̈ᵀMq̈ = ¼ gᵀM⁻¹g` (W/s).
     pub kinetic_second_derivative: f64,
+    /// ii) `Ü = gᵀq̈ = −½ gᵀM⁻¹g` (W/s).
     pub potential_second_derivative: f64,
     /// `max_i |τ_i|/T_i` for `τ = g/2` (≤ 1/(2·margin)).
     pub feasibility_ratio: f64,
     /// `‖g(q₀)‖ ≤ GRAVITY_RTOL · max_i max_q |g_i|`: `q₀` is an equilibrium, item ii)'s
     /// hypothesis `g(q₀) ≠ 0` fails.
     pub at_equilibrium: bool,
-    /// `E(h) − E(0)` by an RK4 simulation from rest with `τ ≡ g(q₀)/2`, and `Ë h²/2`.
+    /// `E(h) − E(0)` (J) by an RK4 simulation from rest at `q₀` with `τ ≡ g(q₀)/2`.
     pub simulated_energy_change: f64,
+    /// The second-order prediction `Ë h²/2` (J).
     pub predicted_energy_change: f64,
+    /// Simulation horizon `h` (s).
     pub horizon: f64,
 }
 
+/// Solves Exercise 4; [`OracleError::Physical`] when a joint carries no weight (a bound
+/// `T_i = 0`).
 pub fn solve(f: &Ex4Fixture) -> Result<Ex4Solution> {
     f.validate()?;
     let robot = ex2::robot(&f.parameters)?;
@@ -315,6 +341,7 @@ impl Ex4Solution {
         ))
     }
 
+    /// Every answer, named for the JSON output and snapshots.
     pub fn answers(&self) -> Answers {
         let mut a = Answers::default();
         a.push("max_abs_g", "max_q |g_i(q)| (multi-start ascent)", &col(&self.max_abs_gravity));

@@ -10,20 +10,28 @@ use crate::kinematics::forward_kinematics;
 /// A velocity drawn at a point (scaled by [`Scene::arrow_scale`]).
 #[derive(Clone, Debug)]
 pub struct Arrow {
+    /// Tail `(x, y)` (m), base frame.
     pub at: [f64; 2],
+    /// Velocity `(ẋ, ẏ)` (m/s); a non-finite one is not drawn.
     pub vector: [f64; 2],
+    /// Text at the head.
     pub label: String,
+    /// SVG colour (`"#27ae60"`).
     pub color: &'static str,
 }
 
 /// A planar scene.
 #[derive(Clone, Debug, Default)]
 pub struct Scene {
+    /// Caption at the top left.
     pub title: String,
     /// Joint positions `O_0 … O_n` of each arm drawn (solid, then dashed).
     pub arms: Vec<Vec<[f64; 2]>>,
+    /// Circle `(centre (x, y), radius)` (m).
     pub obstacle: Option<([f64; 2], f64)>,
+    /// Marked points `((x, y), label, SVG colour)`.
     pub points: Vec<([f64; 2], String, &'static str)>,
+    /// Velocity arrows.
     pub arrows: Vec<Arrow>,
     /// Metres of arrow per unit of velocity.
     pub arrow_scale: f64,

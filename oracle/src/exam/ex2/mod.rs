@@ -33,31 +33,45 @@ use std::f64::consts::PI;
 #[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ex2Fixture {
+    /// `[parameters]`: lengths, gravity and the inertial data of both links.
     pub parameters: Ex2Parameters,
+    /// `[state]`: where `M, c, S, Ṁ, g, τ` and `Y` are reported (items i, ii).
     pub state: Ex2State,
+    /// `[trajectory]`: the sample times of `τ_d(t)` (item iii).
     pub trajectory: Ex2Trajectory,
+    /// `[tip_force]`: configuration and force of item vi).
     pub tip_force: Ex2TipForce,
 }
 
+/// The state `(q, q̇, q̈)` of items i) and ii).
 #[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ex2State {
+    /// `q = (q₁, q₂)` (rad, or `"pi/4"`).
     pub q: Vec<Angle>,
+    /// `q̇` (rad/s), `|q̇_i| ≤ 1e6`.
     pub dq: Vec<f64>,
+    /// `q̈` (rad/s²), `|q̈_i| ≤ 1e6`.
     pub ddq: Vec<f64>,
 }
 
+/// Item iii): the desired motion `q_d(t) = (2t, π/4)`, sampled.
 #[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ex2Trajectory {
+    /// Times `t` (s, or `"pi/8"`; the exam's `t ∈ [0, π]`) at which `τ_d(t)` is reported,
+    /// `|t| ≤ 1e6`.
     pub times: Vec<Angle>,
 }
 
+/// Item vi): a force on the tip of the balanced robot at rest, with `τ = 0`.
 #[derive(Clone, Debug, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ex2TipForce {
+    /// Configuration `q` (rad) at which the force is applied.
     pub q: Vec<Angle>,
-    /// `(F_y, F_z)`.
+    /// `(F_y, F_z)` (N): the force applied *to* the tip, in the plane parallel to
+    /// `(y₀, z₀)`, `|F_k| ≤ 1e9`.
     pub force: Vec<f64>,
 }
 
@@ -66,12 +80,14 @@ fn angles(a: &[Angle]) -> Vec<f64> {
 }
 
 impl Ex2Fixture {
+    /// Parses and validates `fixtures/ex2.toml`-style text (`what` names it in errors).
     pub fn from_toml(what: &str, text: &str) -> Result<Self> {
         let f: Ex2Fixture = parse_toml(what, text)?;
         f.validate()?;
         Ok(f)
     }
 
+    /// The exam's fixture, `fixtures/ex2.toml`.
     pub fn exam() -> Result<Self> {
         let path = super::fixture::fixtures_dir().join("ex2.toml");
         let f: Ex2Fixture = super::fixture::read_toml(&path)?;
@@ -79,6 +95,8 @@ impl Ex2Fixture {
         Ok(f)
     }
 
+    /// Checks shapes, finiteness, physical sense and the accepted ranges of the module
+    /// documentation.
     pub fn validate(&self) -> Result<()> {
         robot(&self.parameters)?;
         ensure_len("state.q", 2, self.state.q.len())?;
@@ -133,7 +151,9 @@ pub fn robot(p: &Ex2Parameters) -> Result<Robot> {
 /// An unforced equilibrium found by the root search, with its family.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Equilibrium {
+    /// `q_e` in `(−π, π]²` (rad).
     pub q: [f64; 2],
+    /// Which factor of `g₂ = a₄ g₀ cos q₁ sin q₂` vanishes.
     pub family: Family,
     /// `‖g(q_e)‖` from Newton–Euler.
     pub residual: f64,
@@ -233,13 +253,19 @@ pub fn equilibria(robot: &Robot, grid: usize) -> Result<Vec<Equilibrium>> {
 /// Everything Exercise 2 asks, at the fixture's data.
 #[derive(Clone, Debug)]
 pub struct Ex2Solution {
+    /// The dynamic coefficients `a₁ … a₆` of the exam's parametrization.
     pub coefficients: [f64; 6],
+    /// `M(q)` (2×2, kg·m²) by CRBA.
     pub inertia_matrix: Mat<f64>,
+    /// `c(q, q̇)` (N·m).
     pub velocity_terms: Vec<f64>,
+    /// Christoffel factorization `S(q, q̇)` with `S q̇ = c` (2×2).
     pub factorization: Mat<f64>,
+    /// `Ṁ(q, q̇)` (2×2), exact by automatic differentiation.
     pub inertia_matrix_rate: Mat<f64>,
     /// `Ṁ − 2S` (skew-symmetric).
     pub skew: Mat<f64>,
+    /// `g(q)` (N·m).
     pub gravity: Vec<f64>,
     /// `τ = NE(q, q̇, q̈)` at the state.
     pub torque: Vec<f64>,
@@ -251,6 +277,7 @@ pub struct Ex2Solution {
     pub regressor_residual: Vec<f64>,
     /// `(t, τ_d(t))`.
     pub desired_torques: Vec<(f64, Vec<f64>)>,
+    /// The unforced equilibria `g(q_e) = 0` found by [`equilibria`] (item iv).
     pub equilibria: Vec<Equilibrium>,
     /// The balancing parameters of item v).
     pub balanced: Ex2Parameters,
@@ -350,6 +377,7 @@ pub fn solve(f: &Ex2Fixture) -> Result<Ex2Solution> {
 }
 
 impl Ex2Solution {
+    /// Every answer, named as in the official MATLAB where it prints it.
     pub fn answers(&self) -> Answers {
         let mut out = Answers::default();
         out.push("a", "dynamic coefficients a1..a6", &col(&self.coefficients));
