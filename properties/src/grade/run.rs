@@ -202,6 +202,10 @@ pub trait Figure {
 /// A submission shared with the checks' worker threads.
 pub type Shared = std::sync::Arc<dyn Submission + Send + Sync>;
 
+/// How long past its deadline a check may take to return its own verdict: a submission
+/// that waits stops at the deadline and says what it was waiting for.
+const GRACE: Duration = Duration::from_millis(250);
+
 /// Runs one check in its own thread, within [`Settings::check_budget`]; a panic or a
 /// timeout of the submission becomes [`Verdict::Errored`], never a crash of the harness.
 /// The check sees its deadline ([`context::remaining`]) and stops at the next case when
@@ -221,12 +225,12 @@ pub fn run_check(check: &Check, submission: &Shared, settings: &Settings) -> (Ve
         Err(e) => errored(format!("could not start the check's thread: {e}")),
         Ok(_) => loop {
             // Wake up now and then to notice a stop request.
-            let slice = deadline.saturating_duration_since(Instant::now()).min(Duration::from_millis(50));
+            let slice = (deadline + GRACE).saturating_duration_since(Instant::now()).min(Duration::from_millis(50));
             match rx.recv_timeout(slice) {
                 Ok(Ok(v)) => break v,
                 Ok(Err(panic)) => break errored(format!("the submission panicked: {}", panic_message(&*panic))),
                 Err(_) if settings.stopped() => break errored("not finished: the grading was interrupted".into()),
-                Err(_) if Instant::now() >= deadline => break out_of_time(settings),
+                Err(_) if Instant::now() >= deadline + GRACE => break out_of_time(settings),
                 Err(_) => continue,
             }
         },
@@ -265,6 +269,9 @@ pub fn grade(submission: &Shared, settings: &Settings, points: &super::Points, m
         };
         results.push(super::report::CheckResult::new(check, verdict, duration, points));
         progress(Progress::Finished { index, total, result: results.last().expect("just pushed") });
+    }
+    if incomplete.is_none() && settings.stopped() {
+        incomplete = Some(format!("interrupted during the last check ({total} of {total})"));
     }
     super::Report { seed: settings.seed.clone(), results, incomplete }
 }

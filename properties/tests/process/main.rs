@@ -3,6 +3,7 @@
 
 #[path = "../common/schema.rs"]
 mod schema;
+mod faults;
 mod serve;
 
 use properties::contract::{Redundancy, Unavailable};
