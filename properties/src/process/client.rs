@@ -379,8 +379,9 @@ fn bad(method: &str, why: String) -> Unavailable {
 }
 
 impl ProcessSubmission {
-    fn mat(&self, method: &str, params: Value) -> Answer<Mat<f64>> {
-        read_mat(&self.call(method, params)?).map_err(|e| bad(method, e))
+    /// A matrix reply; one that is not a matrix is named against `shape`.
+    fn mat(&self, method: &str, params: Value, shape: Shape) -> Answer<Mat<f64>> {
+        read_mat_as(&self.call(method, params)?, shape).map_err(|e| bad(method, e))
     }
     fn vec(&self, method: &str, params: Value) -> Answer<Vec<f64>> {
         read_vec(&self.call(method, params)?).map_err(|e| bad(method, e))
@@ -397,10 +398,10 @@ impl Redundancy for ProcessSubmission {
         v.try_into().map_err(|v: Vec<f64>| bad(m, format!("{} entries, expected 3", v.len())))
     }
     fn end_effector_jacobian(&self, c: &Chain, q: &[f64]) -> Answer<Mat<f64>> {
-        self.mat("redundancy.end_effector_jacobian", json!({"chain": chain(c), "q": q}))
+        self.mat("redundancy.end_effector_jacobian", json!({"chain": chain(c), "q": q}), Shape::new(6, c.dof()))
     }
     fn pseudoinverse(&self, j: MatRef<'_, f64>) -> Answer<Mat<f64>> {
-        self.mat("redundancy.pseudoinverse", json!({"j": mat(j)}))
+        self.mat("redundancy.pseudoinverse", json!({"j": mat(j)}), Shape::new(j.ncols(), j.nrows()))
     }
     fn projected_gradient(&self, j: MatRef<'_, f64>, v: &Col<f64>, alpha: f64, grad: &Col<f64>) -> Answer<Col<f64>> {
         self.col("redundancy.projected_gradient", json!({"j": mat(j), "v": col(v), "alpha": alpha, "grad": col(grad)}))
@@ -425,7 +426,7 @@ impl Dynamics for ProcessSubmission {
         self.vec("dynamics.inverse_dynamics", json!({"robot": robot(r), "q": q, "dq": dq, "ddq": ddq, "gravity": gravity, "wrench": wrench}))
     }
     fn inertia_matrix(&self, r: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
-        self.mat("dynamics.inertia_matrix", json!({"robot": robot(r), "q": q}))
+        self.mat("dynamics.inertia_matrix", json!({"robot": robot(r), "q": q}), Shape::new(r.dof(), r.dof()))
     }
     fn velocity_terms(&self, r: &Robot, q: &[f64], dq: &[f64]) -> Answer<Vec<f64>> {
         self.vec("dynamics.velocity_terms", json!({"robot": robot(r), "q": q, "dq": dq}))
@@ -434,10 +435,10 @@ impl Dynamics for ProcessSubmission {
         self.vec("dynamics.gravity_terms", json!({"robot": robot(r), "q": q}))
     }
     fn factorization(&self, r: &Robot, q: &[f64], dq: &[f64]) -> Answer<Mat<f64>> {
-        self.mat("dynamics.factorization", json!({"robot": robot(r), "q": q, "dq": dq}))
+        self.mat("dynamics.factorization", json!({"robot": robot(r), "q": q, "dq": dq}), Shape::new(r.dof(), r.dof()))
     }
     fn jacobian(&self, r: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
-        self.mat("dynamics.jacobian", json!({"robot": robot(r), "q": q}))
+        self.mat("dynamics.jacobian", json!({"robot": robot(r), "q": q}), Shape::new(6, r.dof()))
     }
     fn energy(&self, r: &Robot, q: &[f64], dq: &[f64]) -> Answer<(f64, f64)> {
         let m = "dynamics.energy";
@@ -454,16 +455,16 @@ impl Ex2Model for ProcessSubmission {
         self.vec("ex2.coefficients", json!({"parameters": p}))
     }
     fn regressor(&self, p: &Ex2Parameters, q: [f64; 2], dq: [f64; 2], ddq: [f64; 2]) -> Answer<Mat<f64>> {
-        self.mat("ex2.regressor", json!({"parameters": p, "q": q, "dq": dq, "ddq": ddq}))
+        self.mat("ex2.regressor", json!({"parameters": p, "q": q, "dq": dq, "ddq": ddq}), Shape { rows: Some(2), cols: None })
     }
     fn inertia_matrix(&self, p: &Ex2Parameters, q: [f64; 2]) -> Answer<Mat<f64>> {
-        self.mat("ex2.inertia_matrix", json!({"parameters": p, "q": q}))
+        self.mat("ex2.inertia_matrix", json!({"parameters": p, "q": q}), Shape::new(2, 2))
     }
     fn velocity_terms(&self, p: &Ex2Parameters, q: [f64; 2], dq: [f64; 2]) -> Answer<Vec<f64>> {
         self.vec("ex2.velocity_terms", json!({"parameters": p, "q": q, "dq": dq}))
     }
     fn factorization(&self, p: &Ex2Parameters, q: [f64; 2], dq: [f64; 2]) -> Answer<Mat<f64>> {
-        self.mat("ex2.factorization", json!({"parameters": p, "q": q, "dq": dq}))
+        self.mat("ex2.factorization", json!({"parameters": p, "q": q, "dq": dq}), Shape::new(2, 2))
     }
     fn gravity_terms(&self, p: &Ex2Parameters, q: [f64; 2]) -> Answer<Vec<f64>> {
         self.vec("ex2.gravity_terms", json!({"parameters": p, "q": q}))
@@ -474,7 +475,7 @@ impl Ex2Model for ProcessSubmission {
     fn equilibria(&self, p: &Ex2Parameters) -> Answer<Vec<[f64; 2]>> {
         let m = "ex2.equilibria";
         let v = self.call(m, json!({"parameters": p}))?;
-        let rows = read_mat(&v).map_err(|e| bad(m, e))?;
+        let rows = read_mat_as(&v, Shape { rows: None, cols: Some(2) }).map_err(|e| bad(m, e))?;
         if rows.nrows() > 0 && rows.ncols() != 2 {
             return Err(bad(m, format!("equilibria have {} coordinates, expected 2", rows.ncols())));
         }

@@ -49,15 +49,6 @@ fn matrix(m: faer::Mat<f64>) -> Value {
     mat(m.as_ref())
 }
 
-/// `n` and its unit, singular for one: `count(1, "entries")` is "1 entry".
-fn count(n: usize, unit: &str) -> String {
-    match (n, unit.strip_suffix("ies"), unit.strip_suffix('s')) {
-        (1, Some(stem), _) => format!("1 {stem}y"),
-        (1, None, Some(stem)) => format!("1 {stem}"),
-        _ => format!("{n} {unit}"),
-    }
-}
-
 /// `Ok` if the two sizes agree, else why: `agree(("q", 3, "entries"), ("the robot", 2, "joints"))`
 /// is "q has 3 entries, the robot has 2 joints".
 fn agree((a, m, of_a): (&str, usize, &str), (b, n, of_b): (&str, usize, &str)) -> Result<(), String> {

@@ -36,9 +36,73 @@ pub fn obstacle(o: &Obstacle) -> Value {
     json!({"center": o.center.0, "radius": o.radius})
 }
 
+/// The shape of a matrix a reply must have, to name it when the reply is not a matrix:
+/// `None` where any size will do.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Shape {
+    pub rows: Option<usize>,
+    pub cols: Option<usize>,
+}
+
+impl Shape {
+    pub fn new(rows: usize, cols: usize) -> Shape {
+        Shape { rows: Some(rows), cols: Some(cols) }
+    }
+}
+
+impl std::fmt::Display for Shape {
+    /// "a 6×1 matrix (an array of 6 rows of 1 number)", "a matrix (an array of rows)", …
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match (self.rows, self.cols) {
+            (Some(m), Some(n)) => write!(f, "a {m}×{n} matrix (an array of {} of {})", count(m, "rows"), count(n, "numbers")),
+            (Some(m), None) => write!(f, "a matrix of {} (an array of rows)", count(m, "rows")),
+            (None, Some(n)) => write!(f, "a matrix of {} (an array of rows of {})", count(n, "columns"), count(n, "numbers")),
+            (None, None) => write!(f, "a matrix (an array of rows)"),
+        }
+    }
+}
+
+/// What a JSON value is, for a message: "a flat array of 6 numbers", "a 2×3 matrix",
+/// "an object", ….
+pub fn describe(v: &Value) -> String {
+    let numbers = |a: &[Value]| a.iter().all(Value::is_number);
+    match v {
+        Value::Null => "null".into(),
+        Value::Bool(b) => format!("`{b}`"),
+        Value::Number(n) => format!("the number {n}"),
+        Value::String(_) => "a string".into(),
+        Value::Object(_) => "an object".into(),
+        Value::Array(a) if a.is_empty() => "an empty array".into(),
+        Value::Array(a) if numbers(a) => format!("a flat array of {}", count(a.len(), "numbers")),
+        Value::Array(a) => match a.iter().map(|r| r.as_array().filter(|r| numbers(r)).map(Vec::len)).collect::<Option<Vec<usize>>>() {
+            Some(lengths) if lengths.iter().all(|&n| n == lengths[0]) => format!("a {}×{} matrix", a.len(), lengths[0]),
+            Some(lengths) => format!("an array of rows of different lengths {lengths:?}"),
+            None => format!("an array of {} that are not all numbers", count(a.len(), "entries")),
+        },
+    }
+}
+
+/// `n` and its unit, singular for one: `count(1, "entries")` is "1 entry".
+pub fn count(n: usize, unit: &str) -> String {
+    match (n, unit.strip_suffix("ies"), unit.strip_suffix('s')) {
+        (1, Some(stem), _) => format!("1 {stem}y"),
+        (1, None, Some(stem)) => format!("1 {stem}"),
+        _ => format!("{n} {unit}"),
+    }
+}
+
 /// Reads a matrix; `Err` names what is wrong.
 pub fn read_mat(v: &Value) -> Result<Mat<f64>, String> {
-    let rows = v.as_array().ok_or("expected a matrix (array of rows)")?;
+    read_mat_as(v, Shape::default())
+}
+
+/// Reads a matrix; a value that is not an array of rows is named against `shape` (its size
+/// is checked by whoever uses it).
+pub fn read_mat_as(v: &Value, shape: Shape) -> Result<Mat<f64>, String> {
+    let rows = match v.as_array() {
+        Some(rows) if rows.iter().all(Value::is_array) => rows,
+        _ => return Err(format!("expected {shape}, got {}", describe(v))),
+    };
     let data: Vec<Vec<f64>> = rows.iter().map(read_vec).collect::<Result<_, _>>()?;
     let ncols = data.first().map(|r| r.len()).unwrap_or(0);
     if data.iter().any(|r| r.len() != ncols) {
@@ -48,7 +112,11 @@ pub fn read_mat(v: &Value) -> Result<Mat<f64>, String> {
 }
 
 pub fn read_vec(v: &Value) -> Result<Vec<f64>, String> {
-    v.as_array().ok_or("expected an array of numbers")?.iter().map(|x| x.as_f64().ok_or_else(|| format!("expected a number, got {x}"))).collect()
+    let entries = match v.as_array() {
+        Some(entries) if entries.is_empty() || !entries.iter().all(Value::is_array) => entries,
+        _ => return Err(format!("expected an array of numbers, got {}", describe(v))),
+    };
+    entries.iter().map(|x| x.as_f64().ok_or_else(|| format!("expected a number, got {x}"))).collect()
 }
 
 pub fn read_col(v: &Value) -> Result<Col<f64>, String> {

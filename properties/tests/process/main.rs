@@ -347,7 +347,7 @@ for line in sys.stdin:
     for (result, expected) in [
         ("[[1, 2], [3]]", "rows of different lengths"),
         ("[[1, None]]", "expected a number, got null"),
-        ("{\"x\": 1}", "expected a matrix"),
+        ("{\"x\": 1}", "expected a 3×2 matrix (an array of 3 rows of 2 numbers), got an object"),
         // json.dumps writes NaN and Infinity (not JSON): named as such.
         ("[[float(\"nan\"), float(\"-inf\")]]", "contains NaN or Infinity"),
     ] {
