@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """A student's submission in Python (standard library only), graded over the process protocol:
 
-    cargo run --release -- grade --cmd "python3 $PWD/example-submission/python/student.py"
+    cargo run --release -- grade --cmd "python3 example-submission/python/student.py"
 
 It speaks JSON-RPC 2.0, one JSON object per line on stdin/stdout (fixtures/protocol.schema.json).
 Like a real hand-in it is partly right. Its mistakes, on purpose:

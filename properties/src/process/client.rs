@@ -155,6 +155,7 @@ impl StderrLog {
 
 /// A submission living in another process.
 pub struct ProcessSubmission {
+    /// The command line as run, relative paths made absolute.
     command: String,
     timeout: Duration,
     workdir: std::path::PathBuf,
@@ -166,13 +167,24 @@ pub struct ProcessSubmission {
 }
 
 impl ProcessSubmission {
-    /// `command` is run by `sh -c`; each request must be answered within `timeout`.
+    /// `command` is run by `sh -c`, with its relative paths made absolute
+    /// ([`super::command::absolute_paths`], against the current directory); each request must
+    /// be answered within `timeout`.
     pub fn new(command: &str, timeout: Duration) -> Result<Self, String> {
         static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         let serial = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let workdir = std::env::temp_dir().join(format!("midterm-child-{}-{serial}", std::process::id()));
         std::fs::create_dir_all(&workdir).map_err(|e| format!("cannot create the child's folder {}: {e}", workdir.display()))?;
-        Ok(ProcessSubmission { command: command.to_string(), timeout, workdir, running: Mutex::new(None), closed: Default::default(), group: Default::default() })
+        let command = match std::env::current_dir() {
+            Ok(cwd) => super::command::absolute_paths(command, &cwd),
+            Err(_) => command.to_string(),
+        };
+        Ok(ProcessSubmission { command, timeout, workdir, running: Mutex::new(None), closed: Default::default(), group: Default::default() })
+    }
+
+    /// The command line as it is run (relative paths made absolute).
+    pub fn command(&self) -> &str {
+        &self.command
     }
 
     fn start(&self) -> Result<Running, String> {

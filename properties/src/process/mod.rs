@@ -7,6 +7,7 @@
 //! The schema of every request and reply is `fixtures/protocol.schema.json`.
 
 pub mod client;
+pub mod command;
 pub mod server;
 pub mod wire;
 

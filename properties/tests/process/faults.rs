@@ -2,11 +2,15 @@
 //! wrong: a child that cannot start, hangs, outlives its check's time, leaves processes
 //! behind or is interrupted, and the messages that say what happened.
 
+use super::midterm;
 use properties::contract::{Dynamics, Unavailable};
 use properties::grade::{self, Settings, Shared};
 use properties::process::client::ProcessSubmission;
+use serde_json::Value;
+use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
 /// A child for these tests (`python3 child.py MODE …`):
 /// - `notimpl`: every request is answered −32601;
@@ -56,6 +60,100 @@ fn folder(test: &str) -> PathBuf {
 /// `python3 '<dir>/child.py' ARGS`.
 fn child(dir: &Path, args: &str) -> String {
     format!("python3 '{}' {args}", dir.join("child.py").display())
+}
+
+/// Runs `command` to its end with its output captured, and its wall time; fails if it
+/// takes longer than `cap` (it is killed then).
+fn run_capped(command: &mut Command, cap: Duration) -> (Output, Duration) {
+    let start = Instant::now();
+    let mut process = command.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let (out, err) = (process.stdout.take().unwrap(), process.stderr.take().unwrap());
+    let drain = |mut pipe: Box<dyn Read + Send>| {
+        std::thread::spawn(move || {
+            let mut bytes = Vec::new();
+            let _ = pipe.read_to_end(&mut bytes);
+            bytes
+        })
+    };
+    let (out, err) = (drain(Box::new(out)), drain(Box::new(err)));
+    loop {
+        if let Some(status) = process.try_wait().unwrap() {
+            let output = Output { status, stdout: out.join().unwrap(), stderr: err.join().unwrap() };
+            return (output, start.elapsed());
+        }
+        if start.elapsed() > cap {
+            let _ = process.kill();
+            let _ = process.wait();
+            panic!("still running after {cap:?}: {command:?}");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// `midterm grade ARGS` in `dir`, at a tenth of the cases; its report, results.json and time.
+fn grade_in(dir: &Path, args: &[&str], cap: Duration) -> (Output, Value, Duration) {
+    let results = dir.join("results.json");
+    let _ = std::fs::remove_file(&results);
+    let mut command = Command::new(midterm());
+    command.arg("grade").args(args).arg("--results").arg(&results).current_dir(dir).env("MIDTERM_CASE_SCALE", "0.1");
+    let (out, took) = run_capped(&mut command, cap);
+    let json = std::fs::read_to_string(&results).map(|t| serde_json::from_str(&t).unwrap()).unwrap_or(Value::Null);
+    (out, json, took)
+}
+
+/// The number of checks, so that no test hard-codes it.
+fn checks() -> usize {
+    grade::registry().len()
+}
+
+/// `--cmd 'python3 child.py'` and `--cmd ./child` find the files in the harness's current
+/// directory, as in a shell, although the child runs in its own empty folder.
+#[test]
+fn relative_paths_in_the_command_mean_the_harness_s_directory() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = folder("relative");
+    let executable = dir.join("child");
+    std::fs::write(&executable, "#!/bin/sh\nexec python3 \"$(dirname \"$0\")/child.py\" \"$@\"\n").unwrap();
+    std::fs::set_permissions(&executable, std::fs::Permissions::from_mode(0o755)).unwrap();
+    for cmd in ["python3 child.py notimpl", "./child notimpl"] {
+        let (out, _, _) = grade_in(&dir, &["--cmd", cmd], Duration::from_secs(30));
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(text.contains(&format!("0 passed, 0 failed, {} not implemented, 0 errored", checks())), "{cmd}: {text}");
+    }
+    let (out, _, _) = grade_in(&dir, &["--cmd", "python3 child.py notimpl"], Duration::from_secs(30));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains(&format!("run as `python3 '{}' notimpl`", dir.join("child.py").display())), "the report shows the command as run: {text}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The rule for relative paths: a word is made absolute only if, as a whole and without
+/// expansions, it names an existing file or folder; command names are looked up in PATH.
+#[test]
+fn only_words_naming_existing_paths_are_made_absolute() {
+    use properties::process::command::absolute_paths;
+    let dir = folder("words");
+    std::fs::create_dir_all(dir.join("sub dir")).unwrap();
+    for f in ["student.py", "solution", "python3", "in.txt", "2"] {
+        std::fs::write(dir.join(f), "").unwrap();
+    }
+    let d = dir.display();
+    let cases = [
+        ("python3 student.py", format!("python3 '{d}/student.py'")),
+        ("./solution", format!("'{d}/solution'")),
+        ("exec ./solution --fast", format!("exec '{d}/solution' --fast")),
+        ("solution | python3 student.py", format!("solution | python3 '{d}/student.py'")),
+        ("python3 \"student.py\" < in.txt 2>/dev/null", format!("python3 '{d}/student.py' < '{d}/in.txt' 2>/dev/null")),
+        ("python3 'sub dir'/../student.py", format!("python3 '{d}/sub dir/../student.py'")),
+        ("cd 'sub dir' && python3 missing.py", format!("cd '{d}/sub dir' && python3 missing.py")),
+        ("python3 $X student.py;./solution", format!("python3 $X '{d}/student.py';'{d}/solution'")),
+        ("X=student.py python3 -u -- *.py ~/student.py /bin/true", "X=student.py python3 -u -- *.py ~/student.py /bin/true".into()),
+        ("echo \"$(cat student.py)\" `cat student.py` # student.py", "echo \"$(cat student.py)\" `cat student.py` # student.py".into()),
+        ("", String::new()),
+    ];
+    for (command, expected) in cases {
+        assert_eq!(absolute_paths(command, &dir), expected, "{command}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A stop that comes during the last check still marks the report incomplete.

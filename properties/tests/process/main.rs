@@ -17,7 +17,7 @@ use std::collections::BTreeMap;
 use std::process::Command;
 use std::time::Duration;
 
-fn midterm() -> &'static str {
+pub(crate) fn midterm() -> &'static str {
     env!("CARGO_BIN_EXE_midterm")
 }
 

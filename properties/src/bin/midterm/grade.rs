@@ -127,7 +127,7 @@ pub fn grade(args: GradeArgs) -> Result<String, String> {
     });
     let _ = std::panic::take_hook();
     // A check abandoned past its budget may still hold the child: stop it now.
-    if let Some(child) = process {
+    if let Some(child) = &process {
         child.shutdown();
     }
     if let Some(dir) = &args.figures {
@@ -142,5 +142,9 @@ pub fn grade(args: GradeArgs) -> Result<String, String> {
         let json = serde_json::to_string_pretty(&report.to_gradescope()).expect("report serialises");
         std::fs::write(path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
-    Ok(format!("Grading the {name} submission\n\n{}", report.to_table()))
+    let run_as = match &process {
+        Some(child) if Some(child.command()) != args.cmd.as_deref() => format!("run as `{}` (relative paths made absolute)\n", child.command()),
+        _ => String::new(),
+    };
+    Ok(format!("Grading the {name} submission\n{run_as}\n{}", report.to_table()))
 }
