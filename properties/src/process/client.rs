@@ -1,124 +1,158 @@
 //! The client side: a child process that speaks the protocol, as a [`Submission`].
 //!
 //! Every contract method becomes one request; a JSON-RPC error `-32601` is "not
-//! implemented". A child that crashes, hangs past the per-request timeout, writes garbage or
-//! exits is reported as a failure of that call; it is killed and restarted for the next one.
-//! The child gets a clean environment and its own empty working directory, and is told only
-//! what each request needs. Its stderr is captured: the lines it wrote during a failed call
-//! (a Python traceback, say) are appended to that call's failure message, so they reach the
-//! report.
+//! implemented". Before grading, [`ProcessSubmission::probe`] asks the child once; a child
+//! that cannot answer at all is not asked again, and every call then errors at once.
+//! A bad answer (a crash on that input, garbage, a wrong shape, an error reply) fails that
+//! call ([`Unavailable::Failed`]); a child that could not be asked (no reply within the
+//! timeout or the check's time, an interrupt) leaves it unanswered
+//! ([`Unavailable::Unanswered`]). After a fault the child is killed, with everything it
+//! started, and restarted for the next call. After [`UNRESPONSIVE_AFTER`] timeouts it is
+//! declared unresponsive and not asked again. The child gets a clean environment and its
+//! own empty working directory, and is told only what each request needs. Its stderr is
+//! captured: the lines it wrote during a failed call (a Python traceback, say) are
+//! appended to that call's message, so they reach the report.
+//!
+//! [`Submission`]: crate::contract::Submission
 
 use super::wire::*;
 use crate::contract::{Answer, ClearanceAnswer, Dynamics, EnergyDecrease, Ex2Model, Ex2Parameters, Redundancy, Unavailable};
+use crate::grade::context::{self, record};
 use faer::{Col, Mat, MatRef};
 use oracle::chain::Chain;
 use oracle::clearance::Obstacle;
 use oracle::dynamics::Robot;
 use serde_json::{json, Value};
 use std::io::{BufReader, Write};
-use std::process::{Child, ChildStdin, Command, Stdio};
+use std::process::{Child, ChildStdin, Command, ExitStatus, Stdio};
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError};
-use std::sync::Mutex;
-use std::time::Duration;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
-use crate::grade::context::record;
+#[cfg(unix)]
+use super::{interrupt, reaper};
+
+/// Timeouts after which a child is declared unresponsive: every later call is unanswered at
+/// once, naming them. Only timeouts count: a slow child that answers within `--timeout`
+/// is never given up.
+pub const UNRESPONSIVE_AFTER: usize = 3;
+
+/// The method of [`ProcessSubmission::probe`]'s request, which is not in the contract.
+pub const PROBE: &str = "harness.probe";
+
+/// A line of the child's stdout, as its reader thread hands it over.
+enum Line {
+    Text(String),
+    /// Longer than [`MAX_LINE`]: not read further.
+    TooLong,
+}
 
 struct Running {
     child: Child,
     stdin: ChildStdin,
-    lines: Receiver<String>,
-    stderr: std::sync::Arc<Mutex<StderrLog>>,
+    lines: Receiver<Line>,
+    stderr: Arc<Mutex<StderrLog>>,
     next_id: u64,
 }
 
 impl Running {
-    /// Kills the child and everything it started (its process group, on Unix) and reaps it,
-    /// so that no zombie or orphan is left.
-    fn terminate(mut self) {
+    /// Whether the child (the `sh` running the command) has exited, waiting up to `grace`
+    /// for it to. It is not reaped, so that its pid and group stay its own until
+    /// [`Running::terminate`].
+    fn exited(&self, grace: Duration) -> bool {
+        let deadline = Instant::now() + grace;
+        loop {
+            if has_exited(&self.child) {
+                return true;
+            }
+            if Instant::now() >= deadline {
+                return false;
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+
+    /// Kills the child and everything it started (its process tree and group, on Unix),
+    /// reaps it and returns its status.
+    fn terminate(mut self) -> Option<ExitStatus> {
         // Unregistered first: once reaped, its pid may belong to another process.
         #[cfg(unix)]
-        interrupt::unregister(self.child.id());
-        #[cfg(unix)]
-        if let Ok(pid) = i32::try_from(self.child.id()) {
-            // SAFETY: kill(2) with a negative pid signals the process group the child leads
-            // (it was started with `process_group(0)`); it touches no memory of ours.
-            unsafe {
-                libc::kill(-pid, libc::SIGKILL);
-            }
+        {
+            interrupt::unregister(self.child.id());
+            reaper::kill_tree(self.child.id() as i32);
         }
         let _ = self.child.kill();
-        let _ = self.child.wait();
+        let status = self.child.wait().ok();
+        #[cfg(unix)]
+        reaper::kill_orphans();
+        status
     }
 }
 
-/// Children killed when the harness itself is interrupted (SIGINT, SIGTERM, SIGHUP).
-///
-/// A child leads its own process group, so a Ctrl-C at the terminal does not reach it; and a
-/// child that does not read its stdin would outlive the harness. The handler kills every
-/// registered group, then lets the signal take its default course.
-#[cfg(unix)]
-mod interrupt {
-    use std::sync::atomic::{AtomicI32, Ordering};
-    use std::sync::Once;
-
-    /// Live process groups (0 = free slot). More children than slots are still killed at
-    /// the end as usual, only not on an interrupt.
-    static GROUPS: [AtomicI32; 64] = [const { AtomicI32::new(0) }; 64];
-    static INSTALL: Once = Once::new();
-    const SIGNALS: [libc::c_int; 3] = [libc::SIGINT, libc::SIGTERM, libc::SIGHUP];
-
-    extern "C" fn on_signal(signal: libc::c_int) {
-        // Only async-signal-safe calls: atomics, kill(2), signal(2), raise(3).
-        for slot in &GROUPS {
-            let pid = slot.load(Ordering::SeqCst);
-            if pid > 0 {
-                // SAFETY: kill(2) signals the child's process group; no memory is touched.
-                unsafe {
-                    libc::kill(-pid, libc::SIGKILL);
-                }
-            }
-        }
-        // SAFETY: restoring the default disposition and re-raising ends the harness as
-        // the signal would have.
-        unsafe {
-            libc::signal(signal, libc::SIG_DFL);
-            libc::raise(signal);
-        }
+/// Whether `child` has exited, without reaping it.
+#[cfg(target_os = "linux")]
+fn has_exited(child: &Child) -> bool {
+    let pid: libc::id_t = child.id();
+    // SAFETY: waitid(2) fills `info`, a zeroed siginfo_t we own; WNOWAIT leaves the child
+    // waitable, so std's `Child::wait` still reaps it.
+    unsafe {
+        let mut info: libc::siginfo_t = std::mem::zeroed();
+        libc::waitid(libc::P_PID, pid, &mut info, libc::WEXITED | libc::WNOHANG | libc::WNOWAIT) == 0 && info.si_pid() != 0
     }
+}
 
-    /// Installs the handler (once).
-    pub(super) fn install() {
-        INSTALL.call_once(|| {
-            for signal in SIGNALS {
-                // SAFETY: `on_signal` is an `extern "C" fn(c_int)` that only makes
-                // async-signal-safe calls. A signal the caller chose to ignore stays ignored.
-                unsafe {
-                    let handler = on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
-                    if libc::signal(signal, handler) == libc::SIG_IGN {
-                        libc::signal(signal, libc::SIG_IGN);
-                    }
-                }
-            }
-        });
+/// Elsewhere an exit is seen when stdout closes.
+#[cfg(not(target_os = "linux"))]
+fn has_exited(_: &Child) -> bool {
+    false
+}
+
+/// How a child ended: "exited with status 3", "was killed by signal 9 (SIGKILL)".
+fn ending(status: Option<ExitStatus>) -> String {
+    #[cfg(unix)]
+    if let Some(signal) = status.and_then(|s| std::os::unix::process::ExitStatusExt::signal(&s)) {
+        return format!("was killed by signal {signal}{}", signal_name(signal).map(|n| format!(" ({n})")).unwrap_or_default());
     }
-
-    /// Tracks the process group `pid` until [`unregister`].
-    pub(super) fn register(pid: u32) {
-        let Ok(pid) = i32::try_from(pid) else { return };
-        for slot in &GROUPS {
-            if slot.compare_exchange(0, pid, Ordering::SeqCst, Ordering::SeqCst).is_ok() {
-                return;
-            }
+    match status.and_then(|s| s.code()) {
+        // `sh` reports a command killed by signal n as status 128 + n.
+        Some(code) if code > 128 && signal_name(code - 128).is_some() => {
+            let n = code - 128;
+            format!("exited with status {code} (128 + {n}: a command it ran was killed by signal {n} ({}))", signal_name(n).unwrap_or_default())
         }
+        Some(code) => format!("exited with status {code}"),
+        None => "exited".into(),
     }
+}
 
-    pub(super) fn unregister(pid: u32) {
-        let Ok(pid) = i32::try_from(pid) else { return };
-        for slot in &GROUPS {
-            if slot.compare_exchange(pid, 0, Ordering::SeqCst, Ordering::SeqCst).is_ok() {
-                return;
-            }
-        }
+fn signal_name(signal: i32) -> Option<&'static str> {
+    #[cfg(unix)]
+    {
+        let names = [
+            (libc::SIGHUP, "SIGHUP"),
+            (libc::SIGINT, "SIGINT"),
+            (libc::SIGQUIT, "SIGQUIT"),
+            (libc::SIGILL, "SIGILL"),
+            (libc::SIGTRAP, "SIGTRAP"),
+            (libc::SIGABRT, "SIGABRT"),
+            (libc::SIGBUS, "SIGBUS"),
+            (libc::SIGFPE, "SIGFPE"),
+            (libc::SIGKILL, "SIGKILL"),
+            (libc::SIGUSR1, "SIGUSR1"),
+            (libc::SIGSEGV, "SIGSEGV"),
+            (libc::SIGUSR2, "SIGUSR2"),
+            (libc::SIGPIPE, "SIGPIPE"),
+            (libc::SIGALRM, "SIGALRM"),
+            (libc::SIGTERM, "SIGTERM"),
+            (libc::SIGXCPU, "SIGXCPU"),
+            (libc::SIGXFSZ, "SIGXFSZ"),
+        ];
+        names.iter().find(|(s, _)| *s == signal).map(|(_, n)| *n)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = signal;
+        None
     }
 }
 
@@ -153,17 +187,62 @@ impl StderrLog {
     }
 }
 
+/// Why a request got no reply line.
+enum NoReply {
+    /// The child exited or closed its stdout (how, as [`ending`] says it), before the
+    /// request was delivered (`delivered: false`) or before it answered.
+    Ended { how: String, delivered: bool },
+    /// No reply within the per-request timeout.
+    Timeout,
+    /// The check's time ran out first.
+    OutOfTime,
+    /// The reply line is longer than [`MAX_LINE`].
+    TooLong,
+    /// A signal stopped the grading.
+    Interrupted,
+}
+
+impl NoReply {
+    /// What the transcript shows in place of the reply.
+    fn label(&self, timeout: Duration) -> String {
+        match self {
+            NoReply::Ended { how, delivered: false } => format!("(not delivered: the child {how})"),
+            NoReply::Ended { how, delivered: true } => format!("(no reply: the child {how})"),
+            NoReply::Timeout => format!("(no reply within the {:.1} s timeout: the child was killed)", timeout.as_secs_f64()),
+            NoReply::OutOfTime => "(no reply before the check's time ran out: the child was killed)".into(),
+            NoReply::TooLong => format!("(a reply longer than the {} MiB cap, not read: the child was killed)", MAX_LINE >> 20),
+            NoReply::Interrupted => "(no reply: the grading was interrupted)".into(),
+        }
+    }
+}
+
+/// What a child's calls share, under one lock.
+#[derive(Default)]
+struct State {
+    running: Option<Running>,
+    /// The methods of the requests that got no reply within the timeout.
+    timeouts: Vec<String>,
+    /// Why the child is not asked any more (it cannot answer, it is unresponsive).
+    given_up: Option<String>,
+}
+
+impl State {
+    fn end(&mut self) -> Option<ExitStatus> {
+        self.running.take().and_then(Running::terminate)
+    }
+}
+
 /// A submission living in another process.
 pub struct ProcessSubmission {
     /// The command line as run, relative paths made absolute.
     command: String,
     timeout: Duration,
     workdir: std::path::PathBuf,
-    running: Mutex<Option<Running>>,
+    state: Mutex<State>,
     /// Set by [`ProcessSubmission::shutdown`]: no child is started any more.
-    closed: std::sync::atomic::AtomicBool,
+    closed: AtomicBool,
     /// The process group of the running child (0 if none), readable without the lock.
-    group: std::sync::atomic::AtomicU32,
+    group: AtomicU32,
 }
 
 impl ProcessSubmission {
@@ -172,19 +251,28 @@ impl ProcessSubmission {
     /// be answered within `timeout`.
     pub fn new(command: &str, timeout: Duration) -> Result<Self, String> {
         static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-        let serial = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let serial = NEXT.fetch_add(1, Ordering::Relaxed);
         let workdir = std::env::temp_dir().join(format!("midterm-child-{}-{serial}", std::process::id()));
         std::fs::create_dir_all(&workdir).map_err(|e| format!("cannot create the child's folder {}: {e}", workdir.display()))?;
         let command = match std::env::current_dir() {
             Ok(cwd) => super::command::absolute_paths(command, &cwd),
             Err(_) => command.to_string(),
         };
-        Ok(ProcessSubmission { command, timeout, workdir, running: Mutex::new(None), closed: Default::default(), group: Default::default() })
+        Ok(ProcessSubmission { command, timeout, workdir, state: Mutex::default(), closed: AtomicBool::new(false), group: AtomicU32::new(0) })
     }
 
     /// The command line as it is run (relative paths made absolute).
     pub fn command(&self) -> &str {
         &self.command
+    }
+
+    /// The child's own working directory (removed by [`ProcessSubmission::shutdown`]).
+    pub fn workdir(&self) -> &std::path::Path {
+        &self.workdir
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, State> {
+        self.state.lock().unwrap_or_else(|p| p.into_inner())
     }
 
     fn start(&self) -> Result<Running, String> {
@@ -193,6 +281,16 @@ impl ProcessSubmission {
         let mut command = Command::new("sh");
         #[cfg(unix)]
         std::os::unix::process::CommandExt::process_group(&mut command, 0);
+        #[cfg(target_os = "linux")]
+        // SAFETY: the closure runs in the forked child before exec and only makes a system
+        // call (prctl), which is async-signal-safe.
+        unsafe {
+            std::os::unix::process::CommandExt::pre_exec(&mut command, || {
+                // Orphans below the child stay below it (a failure only weakens the cleanup).
+                let _ = reaper::become_subreaper();
+                Ok(())
+            });
+        }
         let mut child = command
             .arg("-c")
             .arg(&self.command)
@@ -204,13 +302,13 @@ impl ProcessSubmission {
             .stderr(Stdio::piped())
             .spawn()
             .map_err(|e| format!("cannot start `{}`: {e}", self.command))?;
-        self.group.store(child.id(), std::sync::atomic::Ordering::SeqCst);
+        self.group.store(child.id(), Ordering::SeqCst);
         #[cfg(unix)]
         interrupt::register(child.id());
-        let stdin = child.stdin.take().ok_or("no stdin")?;
-        let stdout = child.stdout.take().ok_or("no stdout")?;
-        let child_stderr = child.stderr.take().ok_or("no stderr")?;
-        let stderr = std::sync::Arc::new(Mutex::new(StderrLog::default()));
+        let (Some(stdin), Some(stdout), Some(child_stderr)) = (child.stdin.take(), child.stdout.take(), child.stderr.take()) else {
+            unreachable!("all three are piped")
+        };
+        let stderr = Arc::new(Mutex::new(StderrLog::default()));
         let log = stderr.clone();
         std::thread::spawn(move || {
             let mut reader = BufReader::new(child_stderr);
@@ -224,89 +322,176 @@ impl ProcessSubmission {
         std::thread::spawn(move || {
             let mut reader = BufReader::new(stdout);
             while let Ok(Some(line)) = capped_line(&mut reader, MAX_LINE) {
-                // A reply over the cap is not read further: the client sees a non-JSON
-                // line naming the problem, and kills the child.
+                // A reply over the cap is not read further (the client kills the child).
                 let (line, too_long) = match line {
-                    Ok(l) => (text(l), false),
-                    Err(_) => (format!("<a reply line longer than {} MiB>", MAX_LINE >> 20), true),
+                    Ok(l) => (Line::Text(text(l)), false),
+                    Err(_) => (Line::TooLong, true),
                 };
                 if tx.send(line).is_err() || too_long {
                     break;
                 }
             }
         });
-        Ok(Running { child, stdin, lines, stderr, next_id: 1 })
+        let running = Running { child, stdin, lines, stderr, next_id: 1 };
+        // A shutdown while it started: it must not outlive the grading.
+        if self.closed.load(Ordering::SeqCst) {
+            running.terminate();
+            return Err("the grading is over (the child was stopped)".into());
+        }
+        Ok(running)
+    }
+
+    /// Why no request is sent at all now, if so.
+    fn refusal(&self, state: &State) -> Option<String> {
+        if interrupted() {
+            return Some("the grading was interrupted".into());
+        }
+        if self.closed.load(Ordering::SeqCst) {
+            return Some("the grading is over (the child was stopped)".into());
+        }
+        state.given_up.clone()
+    }
+
+    /// Sends one request to the running child and waits up to `wait` for its reply line;
+    /// records both (or why there is no reply) in the check's transcript. On a fault the
+    /// child is terminated.
+    fn round_trip(&self, state: &mut State, method: &str, params: Value, wait: Duration) -> Result<(u64, String), NoReply> {
+        let run = state.running.as_mut().expect("started by the caller");
+        let id = run.next_id;
+        run.next_id += 1;
+        let request = json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}).to_string();
+        let delivered = writeln!(run.stdin, "{request}").and_then(|_| run.stdin.flush()).is_ok();
+        let fault = match delivered.then(|| run.await_line(wait)) {
+            Some(Ok(Line::Text(line))) => {
+                record(&request, &line);
+                return Ok((id, line));
+            }
+            // An interrupt kills the child: that is why it is gone.
+            Some(Err(Wait::Interrupted)) => NoReply::Interrupted,
+            _ if interrupted() => NoReply::Interrupted,
+            Some(Ok(Line::TooLong)) => NoReply::TooLong,
+            Some(Err(Wait::Expired)) if wait < self.timeout => NoReply::OutOfTime,
+            Some(Err(Wait::Expired)) => NoReply::Timeout,
+            // It closed its stdin or stdout, or exited: say how, if it ended by itself.
+            None | Some(Err(Wait::Closed)) => {
+                let by_itself = run.exited(Duration::from_millis(300));
+                let status = state.end();
+                let how = match (by_itself, delivered) {
+                    (true, _) => ending(status),
+                    (false, true) => "closed its stdout".into(),
+                    (false, false) => "closed its stdin".into(),
+                };
+                NoReply::Ended { how, delivered }
+            }
+        };
+        state.end();
+        record(&request, &fault.label(self.timeout));
+        Err(fault)
+    }
+
+    /// The running child and the stderr mark of a call, the child started if need be.
+    fn ready(&self, state: &mut State) -> Result<StderrMark, String> {
+        if state.running.is_none() {
+            state.running = Some(self.start()?);
+        }
+        let log = state.running.as_ref().expect("just started").stderr.clone();
+        let mark = log.lock().unwrap_or_else(|p| p.into_inner()).count;
+        Ok(StderrMark { log, mark })
+    }
+
+    /// Starts the child and sends it one request outside the contract ([`PROBE`]), which a
+    /// conforming child answers `-32601`; any reply line will do. A child that cannot
+    /// answer it (it exits or closes its stdout first, or does not reply within the timeout)
+    /// is given up: `Err` says why, with its exit status and stderr, and every later call
+    /// is unanswered at once with that reason.
+    pub fn probe(&self) -> Result<(), String> {
+        let mut state = self.lock();
+        if let Some(why) = self.refusal(&state) {
+            return Err(why);
+        }
+        let why = match self.ready(&mut state) {
+            Err(why) => why,
+            Ok(stderr) => {
+                let why = match self.round_trip(&mut state, PROBE, json!({}), self.timeout) {
+                    // It writes to its stdout: it can answer (the calls say what is wrong).
+                    Ok(_) | Err(NoReply::TooLong | NoReply::OutOfTime) => return Ok(()),
+                    Err(NoReply::Interrupted) => return Err("the grading was interrupted".into()),
+                    Err(NoReply::Timeout) => format!("no reply to the first request ({PROBE}) within {:.1} s (a child that starts slowly needs a longer --timeout)", self.timeout.as_secs_f64()),
+                    Err(NoReply::Ended { how, .. }) => format!("it {how} before answering the first request ({PROBE})"),
+                };
+                stderr.attach(why, true)
+            }
+        };
+        let why = format!("the child cannot answer: {why}");
+        state.given_up = Some(why.clone());
+        Err(why)
     }
 
     /// One request: its `result`, or why there is none (with what the child wrote to
-    /// stderr meanwhile).
+    /// stderr meanwhile). The wait is bounded by the timeout and the check's time left.
     pub fn call(&self, method: &str, params: Value) -> Answer<Value> {
-        let mut guard = self.running.lock().unwrap_or_else(|p| p.into_inner());
-        if self.closed.load(std::sync::atomic::Ordering::SeqCst) {
-            return Err(Unavailable::Failed(format!("{method}: the grading is over (the child was stopped)")));
+        let mut state = self.lock();
+        if let Some(why) = self.refusal(&state) {
+            return Err(Unavailable::Unanswered(why));
         }
-        if guard.is_none() {
-            *guard = Some(self.start().map_err(Unavailable::Failed)?);
-        }
-        let run = guard.as_ref().expect("started");
-        let (log, mark) = (run.stderr.clone(), run.stderr.lock().unwrap_or_else(|p| p.into_inner()).count);
-        let answer = Self::exchange(&mut guard, self.timeout, method, params);
+        let wait = match context::remaining() {
+            Some(left) if left.is_zero() => return Err(Unavailable::Unanswered(format!("{method}: not asked: the check's time is up"))),
+            Some(left) => left.min(self.timeout),
+            None => self.timeout,
+        };
+        let stderr = self.ready(&mut state).map_err(|why| Unavailable::Unanswered(format!("{method}: {why}")))?;
+        let answer = match self.round_trip(&mut state, method, params, wait) {
+            Ok((id, line)) => Self::reply(&mut state, method, id, &line),
+            Err(fault) => Err(self.unavailable(&mut state, method, fault)),
+        };
+        let gone = state.running.is_none();
         match answer {
-            Err(Unavailable::Failed(why)) => {
-                // A child that died may still be flushing its stderr: wait for its end, briefly.
-                let deadline = std::time::Instant::now() + Duration::from_millis(500);
-                while guard.is_none() && !log.lock().unwrap_or_else(|p| p.into_inner()).closed && std::time::Instant::now() < deadline {
-                    std::thread::sleep(Duration::from_millis(5));
-                }
-                let lines = log.lock().unwrap_or_else(|p| p.into_inner()).since(mark, 12);
-                if lines.is_empty() {
-                    Err(Unavailable::Failed(why))
-                } else {
-                    Err(Unavailable::Failed(format!("{why}\nthe child's stderr meanwhile:\n  | {}", lines.join("\n  | "))))
-                }
-            }
+            Err(Unavailable::Failed(why)) => Err(Unavailable::Failed(stderr.attach(why, gone))),
+            Err(Unavailable::Unanswered(why)) if !interrupted() => Err(Unavailable::Unanswered(stderr.attach(why, gone))),
             other => other,
         }
     }
 
-    fn exchange(guard: &mut std::sync::MutexGuard<'_, Option<Running>>, timeout: Duration, method: &str, params: Value) -> Answer<Value> {
-        let run = guard.as_mut().expect("started");
-        let id = run.next_id;
-        run.next_id += 1;
-        let request = json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}).to_string();
-        let fail = |guard: &mut std::sync::MutexGuard<'_, Option<Running>>, why: String| {
-            if let Some(r) = guard.take() {
-                r.terminate();
+    /// What a call that got no reply line comes to; counts its timeout.
+    fn unavailable(&self, state: &mut State, method: &str, fault: NoReply) -> Unavailable {
+        let seconds = self.timeout.as_secs_f64();
+        match fault {
+            NoReply::Ended { how, delivered: true } => Unavailable::Failed(format!("{method}: the child {how} before answering (it will be restarted)")),
+            NoReply::Ended { how, delivered: false } => Unavailable::Failed(format!("{method}: the child {how} before the request could be sent (it will be restarted)")),
+            NoReply::TooLong => Unavailable::Failed(format!("{method}: the reply exceeded the {} MiB line cap (the child was killed and will be restarted)", MAX_LINE >> 20)),
+            NoReply::Interrupted => Unavailable::Unanswered(format!("{method}: the grading was interrupted")),
+            NoReply::OutOfTime => Unavailable::Unanswered(format!("{method}: the check's time ran out while waiting for the reply (the child was killed and will be restarted)")),
+            NoReply::Timeout => {
+                state.timeouts.push(method.to_string());
+                let n = state.timeouts.len();
+                if n >= UNRESPONSIVE_AFTER {
+                    state.given_up = Some(format!("the child is unresponsive: {n} requests got no reply within {seconds:.1} s ({})", state.timeouts.join(", ")));
+                    Unavailable::Unanswered(format!("{method}: no answer within {seconds:.1} s; after {n} such requests the child is not asked again"))
+                } else {
+                    Unavailable::Unanswered(format!("{method}: no answer within {seconds:.1} s (the child was killed and will be restarted)"))
+                }
             }
-            Err(Unavailable::Failed(why))
-        };
-        if writeln!(run.stdin, "{request}").and_then(|_| run.stdin.flush()).is_err() {
-            return fail(guard, format!("{method}: the child process exited (it will be restarted)"));
         }
-        let line = match run.lines.recv_timeout(timeout) {
-            Ok(l) => l,
-            Err(RecvTimeoutError::Timeout) => {
-                record(&request, "(no reply within the timeout)");
-                return fail(guard, format!("{method}: no answer within {:.1} s (the child was killed and will be restarted)", timeout.as_secs_f64()));
-            }
-            Err(RecvTimeoutError::Disconnected) => {
-                record(&request, "(the child exited)");
-                return fail(guard, format!("{method}: the child process exited before answering (it will be restarted)"));
-            }
-        };
-        record(&request, &line);
+    }
+
+    /// A reply line read as the reply to request `id`.
+    fn reply(state: &mut State, method: &str, id: u64, line: &str) -> Answer<Value> {
         let excerpt = || line.chars().take(200).collect::<String>();
-        let reply: Value = match serde_json::from_str(&line) {
+        let reply: Value = match serde_json::from_str(line) {
             Ok(v) => v,
             // Python's json.dumps writes NaN and Infinity, which JSON does not have: say so,
             // and keep the child (the reply is still one line, in step with the request).
-            Err(_) if non_finite_as_null(&line).and_then(|l| serde_json::from_str::<Value>(&l).ok()).is_some_and(|r| r["id"] == json!(id)) => {
+            Err(_) if non_finite_as_null(line).and_then(|l| serde_json::from_str::<Value>(&l).ok()).is_some_and(|r| r["id"] == json!(id)) => {
                 return Err(Unavailable::Failed(format!("{method}: the reply contains NaN or Infinity (a non-finite result; JSON has no such numbers): {}", excerpt())));
             }
-            Err(e) => return fail(guard, format!("{method}: malformed JSON from the child ({e}): {} (stdout carries only the replies: write debugging output to stderr)", excerpt())),
+            Err(e) => {
+                state.end();
+                return Err(Unavailable::Failed(format!("{method}: malformed JSON from the child ({e}): {} (stdout carries only the replies: write debugging output to stderr)", excerpt())));
+            }
         };
         if reply["id"] != json!(id) {
-            return fail(guard, format!("{method}: reply with id {} to request {id}", reply["id"]));
+            state.end();
+            return Err(Unavailable::Failed(format!("{method}: reply with id {} to request {id}", reply["id"])));
         }
         if let Some(err) = reply.get("error") {
             if err["code"] == json!(-32601) {
@@ -316,29 +501,53 @@ impl ProcessSubmission {
         }
         reply.get("result").cloned().ok_or_else(|| Unavailable::Failed(format!("{method}: reply without result")))
     }
-}
 
-impl ProcessSubmission {
-    /// Kills the child (and its process group) now and refuses to start another, even if
-    /// a check abandoned past its time budget still holds this submission.
+    /// Kills the child (with everything it started) now, removes its working directory and
+    /// refuses to start another, even if a check abandoned past its time budget still
+    /// holds this submission.
     pub fn shutdown(&self) {
-        self.closed.store(true, std::sync::atomic::Ordering::SeqCst);
-        match self.running.try_lock() {
-            Ok(mut guard) => {
-                if let Some(r) = guard.take() {
-                    r.terminate();
-                }
+        self.closed.store(true, Ordering::SeqCst);
+        match self.state.try_lock() {
+            Ok(mut state) => {
+                state.end();
             }
-            // An abandoned check is waiting for the child's reply: kill the group without
-            // the lock; that check then sees the child exit and reaps it.
+            // An abandoned check is waiting for the child's reply: kill it without the
+            // lock; that check then sees the child exit and reaps it.
             Err(_) => {
                 #[cfg(unix)]
-                if let Ok(pid) = i32::try_from(self.group.load(std::sync::atomic::Ordering::SeqCst)) {
-                    if pid > 0 {
-                        // SAFETY: as in `Running::terminate`.
-                        unsafe {
-                            libc::kill(-pid, libc::SIGKILL);
-                        }
+                if let Ok(pid) = i32::try_from(self.group.load(Ordering::SeqCst)) {
+                    // Only a live child: a reaped one's pid may be another process's.
+                    if interrupt::is_registered(pid) {
+                        reaper::kill_tree(pid);
+                    }
+                }
+            }
+        }
+        #[cfg(unix)]
+        reaper::kill_orphans();
+        let _ = std::fs::remove_dir_all(&self.workdir);
+    }
+}
+
+impl Running {
+    /// The child's next stdout line within `wait`, or why there is none.
+    fn await_line(&mut self, wait: Duration) -> Result<Line, Wait> {
+        let deadline = Instant::now() + wait;
+        loop {
+            // Wake up now and then to notice an interrupt, or an exit whose stdout a
+            // descendant holds open.
+            let slice = deadline.saturating_duration_since(Instant::now()).min(Duration::from_millis(50));
+            match self.lines.recv_timeout(slice) {
+                Ok(line) => return Ok(line),
+                Err(_) if interrupted() => return Err(Wait::Interrupted),
+                Err(RecvTimeoutError::Disconnected) => return Err(Wait::Closed),
+                Err(RecvTimeoutError::Timeout) => {
+                    if self.exited(Duration::ZERO) {
+                        // Its last line may still be on its way.
+                        return self.lines.recv_timeout(Duration::from_millis(100)).map_err(|_| Wait::Closed);
+                    }
+                    if Instant::now() >= deadline {
+                        return Err(Wait::Expired);
                     }
                 }
             }
@@ -346,11 +555,49 @@ impl ProcessSubmission {
     }
 }
 
+/// Why [`Running::await_line`] returned no line.
+enum Wait {
+    /// The child's stdout closed, or the child exited.
+    Closed,
+    Expired,
+    Interrupted,
+}
+
+/// Where a call's stderr starts in the child's stderr log.
+struct StderrMark {
+    log: Arc<Mutex<StderrLog>>,
+    mark: u64,
+}
+
+impl StderrMark {
+    /// `why` with the (last 12) stderr lines written since the mark. A child that is
+    /// `gone` may still be flushing its stderr: its end is awaited, briefly.
+    fn attach(&self, why: String, gone: bool) -> String {
+        let lock = || self.log.lock().unwrap_or_else(|p| p.into_inner());
+        let deadline = Instant::now() + Duration::from_millis(500).min(context::remaining().unwrap_or(Duration::MAX));
+        while gone && !lock().closed && Instant::now() < deadline {
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        let lines = lock().since(self.mark, 12);
+        if lines.is_empty() {
+            why
+        } else {
+            format!("{why}\nthe child's stderr meanwhile:\n  | {}", lines.join("\n  | "))
+        }
+    }
+}
+
+/// Whether a signal stopped the grading ([`interrupt::stop_on_signal`]).
+fn interrupted() -> bool {
+    #[cfg(unix)]
+    return interrupt::stopped();
+    #[cfg(not(unix))]
+    false
+}
+
 impl Drop for ProcessSubmission {
     fn drop(&mut self) {
-        if let Some(r) = self.running.lock().unwrap_or_else(|p| p.into_inner()).take() {
-            r.terminate();
-        }
+        self.lock().end();
         let _ = std::fs::remove_dir_all(&self.workdir);
     }
 }

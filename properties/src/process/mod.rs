@@ -8,6 +8,10 @@
 
 pub mod client;
 pub mod command;
+#[cfg(unix)]
+pub mod interrupt;
+#[cfg(unix)]
+pub mod reaper;
 pub mod server;
 pub mod wire;
 

@@ -2,10 +2,10 @@
 //! wrong: a child that cannot start, hangs, outlives its check's time, leaves processes
 //! behind or is interrupted, and the messages that say what happened.
 
-use super::midterm;
-use properties::contract::{Dynamics, Unavailable};
-use properties::grade::{self, Settings, Shared};
-use properties::process::client::ProcessSubmission;
+use super::{midterm, running};
+use properties::contract::{Dynamics, Redundancy, Unavailable};
+use properties::grade::{self, context, Settings, Shared, Verdict};
+use properties::process::client::{ProcessSubmission, UNRESPONSIVE_AFTER};
 use serde_json::Value;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -62,6 +62,11 @@ fn child(dir: &Path, args: &str) -> String {
     format!("python3 '{}' {args}", dir.join("child.py").display())
 }
 
+/// A marker for `sleep` command lines that no other test uses.
+fn marker(base: u32) -> String {
+    format!("{}.{}", base + std::process::id() % 97, std::process::id() % 1000)
+}
+
 /// Runs `command` to its end with its output captured, and its wall time; fails if it
 /// takes longer than `cap` (it is killed then).
 fn run_capped(command: &mut Command, cap: Duration) -> (Output, Duration) {
@@ -104,6 +109,54 @@ fn grade_in(dir: &Path, args: &[&str], cap: Duration) -> (Output, Value, Duratio
 /// The number of checks, so that no test hard-codes it.
 fn checks() -> usize {
     grade::registry().len()
+}
+
+/// The statuses of results.json's checks.
+fn statuses(results: &Value) -> Vec<String> {
+    results["tests"].as_array().unwrap().iter().map(|t| t["extra_data"]["status"].as_str().unwrap().to_string()).collect()
+}
+
+/// `command` with SIGINT, SIGTERM and SIGHUP at their default actions, whatever this
+/// process inherited (a background job of a shell without job control ignores SIGINT).
+fn with_default_signals(command: &mut Command) -> &mut Command {
+    // SAFETY: the closure runs between fork and exec and only calls signal(2), which is
+    // async-signal-safe.
+    unsafe {
+        std::os::unix::process::CommandExt::pre_exec(command, || {
+            for signal in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
+                libc::signal(signal, libc::SIG_DFL);
+            }
+            Ok(())
+        })
+    }
+}
+
+/// A child that cannot answer at all (a missing script, an empty command, one that closes
+/// its stdout at once) is stopped within 5 s: every check is errored with its exit status
+/// and its own error message, and results.json is written.
+#[test]
+fn a_child_that_cannot_start_is_stopped_at_once_with_its_error() {
+    let dir = folder("cannot-start");
+    for (cmd, why) in [
+        ("python3 no-such-student.py", "exited with status 2 before answering the first request"),
+        ("", "exited with status 0 before answering the first request"),
+        ("exec 1>&-; sleep 30", "closed its stdout before answering the first request"),
+    ] {
+        let (out, results, took) = grade_in(&dir, &["--cmd", cmd], Duration::from_secs(20));
+        let (text, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        assert!(out.status.success(), "{cmd:?}: {stderr}");
+        assert!(took < Duration::from_secs(5), "{cmd:?}: took {took:?}");
+        assert!(stderr.contains("the child cannot answer") && stderr.contains(why), "{cmd:?}: the reason is printed: {stderr}");
+        assert!(text.contains(&format!("0 passed, 0 failed, 0 not implemented, {} errored", checks())), "{cmd:?}: {text}");
+        assert!(text.contains(why), "{cmd:?}: the report says why: {text}");
+        assert_eq!(statuses(&results), vec!["errored"; checks()], "{cmd:?}");
+        assert!(results["tests"][0]["output"].as_str().unwrap().contains(why), "{cmd:?}");
+    }
+    // The child's own error message reaches the report.
+    let (out, _, _) = grade_in(&dir, &["--cmd", "python3 no-such-student.py"], Duration::from_secs(20));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("can't open file") && text.contains("no-such-student.py"), "{text}");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// `--cmd 'python3 child.py'` and `--cmd ./child` find the files in the harness's current
@@ -156,6 +209,130 @@ fn only_words_naming_existing_paths_are_made_absolute() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A child that answers a few requests and then hangs for ever is given up after
+/// UNRESPONSIVE_AFTER timeouts: the grading takes about that many timeouts, and every
+/// check is errored, naming the earlier timeouts.
+#[test]
+fn a_child_that_hangs_for_ever_is_given_up_after_a_few_timeouts() {
+    let dir = folder("hang");
+    let cmd = child(&dir, &format!("proxy '{}' hang-after:3", midterm()));
+    let timeout = 2.0;
+    let (out, results, took) = grade_in(&dir, &["--cmd", &cmd, "--timeout", &timeout.to_string()], Duration::from_secs(40));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let limit = Duration::from_secs_f64(timeout * (UNRESPONSIVE_AFTER as f64 + 1.0) + 10.0);
+    assert!(took < limit, "took {took:?}, more than {limit:?}: {text}");
+    assert_eq!(statuses(&results), vec!["errored"; checks()], "{text}");
+    assert!(text.contains(&format!("the child is unresponsive: {UNRESPONSIVE_AFTER} requests got no reply within 2.0 s")), "{text}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A slow child that always answers within its timeout is never given up.
+#[test]
+fn a_slow_child_within_its_timeout_is_never_given_up() {
+    let dir = folder("slow");
+    let child = ProcessSubmission::new(&child(&dir, "reply '[[0.5]]' 0.25"), Duration::from_millis(600)).unwrap();
+    for _ in 0..UNRESPONSIVE_AFTER + 2 {
+        let p = child.pseudoinverse(faer::mat![[2.0]].as_ref()).unwrap();
+        assert_eq!(p[(0, 0)], 0.5);
+    }
+    drop(child);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A check whose time runs out while its request is in flight (budget below the timeout)
+/// kills the child, so the next check starts at once and passes.
+#[test]
+fn a_check_out_of_time_does_not_hold_the_child_for_the_next() {
+    let dir = folder("budget");
+    let cmd = child(&dir, &format!("proxy '{}' hang-method:redundancy.pseudoinverse", midterm()));
+    let child: Shared = std::sync::Arc::new(ProcessSubmission::new(&cmd, Duration::from_secs(10)).unwrap());
+    let settings = Settings { case_scale: 0.1, time_budget: Duration::from_millis(1500), ..Settings::from_env().unwrap() };
+    let check = |name: &str| grade::registry().into_iter().find(|c| c.name == name).unwrap();
+    let (hung, _) = grade::run_check(&check("pseudoinverse_penrose"), &child, &settings);
+    match &hung {
+        Verdict::Errored { message, calls } => {
+            assert!(message.contains("redundancy.pseudoinverse: the check's time ran out while waiting for the reply"), "{message}");
+            assert_eq!(calls.last().map(|c| c.reply.as_str()), Some("(no reply before the check's time ran out: the child was killed)"));
+        }
+        other => panic!("{other:?}"),
+    }
+    let (next, took) = grade::run_check(&check("kinematics_matches_oracle"), &child, &settings);
+    assert_eq!(next, Verdict::Passed, "the next check has the child to itself");
+    assert!(took < Duration::from_millis(1500), "{took:?}");
+    drop(child);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Processes a child starts survive neither the child nor the grading, even when they
+/// leave its process group (`setsid`) or are orphaned by a double fork: neither for a
+/// child that serves nor for one that exits at once.
+#[test]
+fn no_descendant_of_a_child_survives_grading() {
+    let dir = folder("orphans");
+    for (i, tail) in [child(&dir, "notimpl"), "exit 5".to_string()].into_iter().enumerate() {
+        let (session, fork) = (marker(700 + 10 * i as u32), marker(705 + 10 * i as u32));
+        let cmd = format!("setsid sleep {session} & (sleep {fork} &) & {tail}");
+        let (out, results, _) = grade_in(&dir, &["--cmd", &cmd], Duration::from_secs(30));
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert_eq!(results["tests"].as_array().map(Vec::len), Some(checks()));
+        std::thread::sleep(Duration::from_millis(200));
+        for needle in [format!("sleep {session}"), format!("sleep {fork}")] {
+            let alive = running(&needle);
+            assert!(alive.is_empty(), "{cmd}: left running: {alive:?}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// SIGINT, SIGTERM or SIGHUP mid-run: the checks done so far are reported (results.json
+/// says the run is incomplete), the child's folder is removed, nothing it started
+/// survives, and the harness ends by the signal.
+#[test]
+fn an_interrupted_grading_writes_its_report_and_leaves_nothing_behind() {
+    use std::io::BufRead;
+    let dir = folder("interrupt");
+    for (i, signal) in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP].into_iter().enumerate() {
+        let tmp = dir.join(format!("tmp-{signal}"));
+        std::fs::create_dir_all(&tmp).unwrap();
+        let results = dir.join(format!("results-{signal}.json"));
+        let sleeper = marker(740 + 5 * i as u32);
+        let cmd = format!("setsid sleep {sleeper} & {}", child(&dir, &format!("proxy '{}'", midterm())));
+        let mut harness = with_default_signals(&mut Command::new(midterm()))
+            .args(["grade", "--cmd", &cmd, "--results"])
+            .arg(&results)
+            .env("TMPDIR", &tmp)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut stdout = harness.stdout.take().unwrap();
+        let report = std::thread::spawn(move || std::io::read_to_string(&mut stdout).unwrap());
+        // Interrupt after two checks.
+        let mut progress = std::io::BufReader::new(harness.stderr.take().unwrap()).lines();
+        assert!(progress.by_ref().map_while(Result::ok).any(|l| l.starts_with("[2/")), "no progress");
+        // SAFETY: signals the harness process this test started.
+        unsafe {
+            libc::kill(harness.id() as i32, signal);
+        }
+        let rest = std::thread::spawn(move || progress.map_while(Result::ok).collect::<Vec<_>>());
+        let status = harness.wait().unwrap();
+        let (report, _) = (report.join().unwrap(), rest.join().unwrap());
+        assert_eq!(std::os::unix::process::ExitStatusExt::signal(&status), Some(signal), "{status:?}");
+        assert!(report.contains("INCOMPLETE"), "{report}");
+        let json: Value = serde_json::from_str(&std::fs::read_to_string(&results).expect("results.json is written")).unwrap();
+        assert_eq!(json["extra_data"]["complete"], false);
+        let statuses = statuses(&json);
+        assert!(statuses.iter().take(2).all(|s| s == "passed"), "{statuses:?}");
+        assert!(statuses.last().is_some_and(|s| s == "errored"), "{statuses:?}");
+        let left: Vec<_> = std::fs::read_dir(&tmp).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert!(left.is_empty(), "left in the temp dir: {left:?}");
+        std::thread::sleep(Duration::from_millis(200));
+        let alive = running(&format!("sleep {sleeper}"));
+        assert!(alive.is_empty(), "left running: {alive:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A stop that comes during the last check still marks the report incomplete.
 #[test]
 fn a_stop_during_the_last_check_marks_the_report_incomplete() {
@@ -186,4 +363,49 @@ fn a_flat_array_for_a_matrix_names_the_expected_shape() {
     }
     drop(child);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A child writing an endless reply line is cut off at the cap (memory stays bounded), and
+/// the call fails saying that the line exceeded the cap, not that it is malformed.
+#[test]
+fn an_oversized_reply_says_it_exceeded_the_cap() {
+    let child = ProcessSubmission::new("read request; yes x | tr -d '\\n'", Duration::from_secs(30)).unwrap();
+    match child.pseudoinverse(faer::mat![[1.0]].as_ref()) {
+        Err(Unavailable::Failed(why)) => assert!(why.contains("the reply exceeded the 16 MiB line cap") && !why.contains("malformed") && !why.contains("stderr"), "{why}"),
+        other => panic!("expected a failure, got {other:?}"),
+    }
+}
+
+/// A child that exits or is killed says how in the failure message.
+#[test]
+fn a_childs_exit_status_or_signal_is_in_the_message() {
+    for (cmd, how) in [
+        ("read request; exit 3", "the child exited with status 3 before answering"),
+        ("read request; kill -9 $$", "the child was killed by signal 9 (SIGKILL) before answering"),
+        ("read request; sh -c 'kill -11 $$'; exit 7", "the child exited with status 7 before answering"),
+        ("read request; exit 139", "status 139 (128 + 11: a command it ran was killed by signal 11 (SIGSEGV))"),
+    ] {
+        let child = ProcessSubmission::new(cmd, Duration::from_secs(5)).unwrap();
+        match child.pseudoinverse(faer::mat![[1.0]].as_ref()) {
+            Err(Unavailable::Failed(why)) => assert!(why.contains(how), "{cmd}: {why}"),
+            other => panic!("{cmd}: expected a failure, got {other:?}"),
+        }
+    }
+}
+
+/// The transcript shows what really happened: the reply that came, and for a request
+/// that got none, why (a timeout, an exit with its status), never a reply from another
+/// child.
+#[test]
+fn the_transcript_shows_why_a_request_got_no_reply() {
+    let first = r#"{"jsonrpc":"2.0","id":1,"result":[[1.0]]}"#;
+    for (then, why) in [("sleep 30", "(no reply within the 0.5 s timeout: the child was killed)"), ("exit 3", "(no reply: the child exited with status 3)")] {
+        let child = ProcessSubmission::new(&format!("read request; echo '{first}'; read request; {then}"), Duration::from_millis(500)).unwrap();
+        let j = faer::mat![[1.0]];
+        let ((a, b), calls) = context::capture(|| (child.pseudoinverse(j.as_ref()), child.pseudoinverse(j.as_ref())));
+        assert!(a.is_ok() && b.is_err(), "{a:?} {b:?}");
+        let replies: Vec<&str> = calls.iter().map(|c| c.reply.as_str()).collect();
+        assert_eq!(replies, [first, why]);
+        assert!(calls[1].request.contains(r#""id":2"#), "{}", calls[1].request);
+    }
 }

@@ -7,7 +7,7 @@ mod faults;
 mod serve;
 
 use properties::contract::{Redundancy, Unavailable};
-use properties::process::client::ProcessSubmission;
+use properties::process::client::{ProcessSubmission, PROBE};
 use properties::process::server::respond;
 use properties::process::METHODS;
 use properties::submissions::Oracle;
@@ -38,6 +38,7 @@ fn the_oracle_over_the_protocol_scores_100_percent() {
     let schema = Schema::load("protocol.schema.json");
     let mut per_method: BTreeMap<String, usize> = BTreeMap::new();
     let mut methods_by_id: BTreeMap<(usize, u64), String> = BTreeMap::new();
+    let mut probes = std::collections::BTreeSet::new();
     // Each restart of the child starts ids at 1 again: number the sessions.
     let mut session = 0;
     for line in std::fs::read_to_string(&requests).unwrap().lines() {
@@ -45,6 +46,13 @@ fn the_oracle_over_the_protocol_scores_100_percent() {
         let method = request["method"].as_str().unwrap().to_string();
         let id = request["id"].as_u64().unwrap();
         session += usize::from(id == 1);
+        // The probe before grading, outside the contract: answered "method not found".
+        if method == PROBE {
+            let errors = schema.errors("probe", &request);
+            assert!(errors.is_empty(), "the harness sent a probe outside the schema: {errors:?}\n{line}");
+            probes.insert((session, id));
+            continue;
+        }
         let seen = per_method.entry(method.clone()).or_default();
         *seen += 1;
         // The energy checks send ~10⁴ requests of a few methods: validate a sample of each.
@@ -58,11 +66,16 @@ fn the_oracle_over_the_protocol_scores_100_percent() {
     let mut all = METHODS.to_vec();
     all.sort();
     assert_eq!(used, all, "a full grading run uses every method of the protocol");
+    assert_eq!(probes.len(), 1, "one probe, before grading");
     let mut session = 0;
     for line in std::fs::read_to_string(&replies).unwrap().lines() {
         let reply: Value = serde_json::from_str(line).unwrap();
         let id = reply["id"].as_u64().unwrap();
         session += usize::from(id == 1);
+        if probes.contains(&(session, id)) {
+            assert_eq!(reply["error"]["code"], -32601, "{line}");
+            assert!(schema.errors("response", &reply).is_empty(), "{line}");
+        }
         let Some(method) = methods_by_id.get(&(session, id)) else { continue };
         let mut errors = schema.errors("response", &reply);
         errors.extend(schema.errors(&format!("{method}.result"), &reply["result"]));
@@ -98,12 +111,12 @@ fn a_hanging_child_times_out_and_is_restarted() {
     let j = faer::mat![[1.0, 0.0], [0.0, 1.0]];
     let start = std::time::Instant::now();
     match child.pseudoinverse(j.as_ref()) {
-        Err(Unavailable::Failed(why)) => assert!(why.contains("no answer within"), "{why}"),
+        Err(Unavailable::Unanswered(why)) => assert!(why.contains("no answer within"), "{why}"),
         other => panic!("expected a timeout, got {other:?}"),
     }
     assert!(start.elapsed() < Duration::from_secs(5));
     // The next call starts a fresh child (which hangs again): still a value, not a crash.
-    assert!(matches!(child.pseudoinverse(j.as_ref()), Err(Unavailable::Failed(_))));
+    assert!(matches!(child.pseudoinverse(j.as_ref()), Err(Unavailable::Unanswered(_))));
 }
 
 #[test]
@@ -242,7 +255,7 @@ fn a_failing_childs_stderr_reaches_the_report() {
     let j = faer::mat![[1.0, 0.0], [0.0, 1.0]];
     match child.pseudoinverse(j.as_ref()) {
         Err(Unavailable::Failed(why)) => {
-            assert!(why.contains("exited before answering"), "{why}");
+            assert!(why.contains("exited with status 1 before answering"), "{why}");
             assert!(why.contains("ZeroDivisionError in pinv"), "the stderr is attached: {why}");
         }
         other => panic!("expected a failure, got {other:?}"),
@@ -255,7 +268,7 @@ fn a_hung_childs_own_children_are_killed_too() {
     let marker = format!("{}.{}", 400 + std::process::id() % 97, std::process::id() % 1000);
     let child = ProcessSubmission::new(&format!("sleep {marker} & sleep {marker}"), Duration::from_millis(300)).unwrap();
     let j = faer::mat![[1.0]];
-    assert!(matches!(child.pseudoinverse(j.as_ref()), Err(Unavailable::Failed(_))));
+    assert!(matches!(child.pseudoinverse(j.as_ref()), Err(Unavailable::Unanswered(_))));
     drop(child);
     std::thread::sleep(Duration::from_millis(200));
     assert_none_running(&format!("sleep {marker}"));
@@ -367,18 +380,19 @@ for line in sys.stdin:
     }
 }
 
-/// A child still busy with an abandoned check (time budget shorter than the request
-/// timeout) is killed when grading ends, with what it started: nothing is left running.
+/// A child still busy when its check's time runs out (time budget shorter than the request
+/// timeout) is killed, with what it started: nothing is left running after grading.
 #[test]
 fn grading_ends_with_no_child_left_running() {
     let marker = format!("{}.{}", 500 + std::process::id() % 97, std::process::id() % 1000);
     let out = Command::new(midterm())
-        .args(["grade", "--cmd", &format!("sleep {marker} & sleep {marker}"), "--timeout", "60", "--budget", "0.1"])
+        .args(["grade", "--cmd", &format!("read probe; echo '{{}}'; sleep {marker} & sleep {marker}"), "--timeout", "60", "--budget", "0.1"])
         .env("MIDTERM_CASE_SCALE", "0.1")
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(String::from_utf8_lossy(&out.stdout).contains("exceeded the time budget"));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("time ran out") || text.contains("exceeded the time budget"), "{text}");
     std::thread::sleep(Duration::from_millis(300));
     assert_none_running(&format!("sleep {marker}"));
 }
@@ -392,6 +406,7 @@ fn an_interrupted_harness_leaves_no_child_running() {
     let mut harness = Command::new(midterm())
         .args(["grade", "--cmd", &format!("{needle} & {needle}"), "--timeout", "60"])
         .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
     let deadline = std::time::Instant::now() + Duration::from_secs(20);
@@ -433,20 +448,8 @@ fn the_readme_python_skeleton_speaks_the_protocol() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// A child writing an endless reply line is cut off at the cap (memory stays bounded), the
-/// call fails saying so, and the child is killed.
-#[test]
-fn an_oversized_reply_is_cut_off() {
-    let child = ProcessSubmission::new("read request; yes x | tr -d '\\n'", Duration::from_secs(30)).unwrap();
-    let j = faer::mat![[1.0]];
-    match child.pseudoinverse(j.as_ref()) {
-        Err(Unavailable::Failed(why)) => assert!(why.contains("longer than 16 MiB"), "{why}"),
-        other => panic!("expected a failure, got {other:?}"),
-    }
-}
-
 /// The command lines (read from /proc) that contain `needle`.
-fn running(needle: &str) -> Vec<String> {
+pub(crate) fn running(needle: &str) -> Vec<String> {
     std::fs::read_dir("/proc")
         .unwrap()
         .filter_map(|e| std::fs::read(e.ok()?.path().join("cmdline")).ok())

@@ -81,7 +81,7 @@ fn writable_dir(dir: &Path) -> Result<(), String> {
 }
 
 pub fn grade(args: GradeArgs) -> Result<String, String> {
-    use std::io::IsTerminal;
+    use std::io::{IsTerminal, Write};
     let points = match &args.points {
         Some(p) => Points::read(p)?,
         None => Points::default_file()?,
@@ -101,11 +101,28 @@ pub fn grade(args: GradeArgs) -> Result<String, String> {
     if let Some(dir) = &args.figures {
         writable_dir(dir)?;
     }
+    // Ctrl-C, SIGTERM or SIGHUP: the checks done so far are reported, then the program
+    // ends by the signal (see `main`).
+    #[cfg(unix)]
+    {
+        settings.stop = Some(properties::process::interrupt::stop_on_signal());
+    }
     let mut process = None;
     let (name, sub): (String, Shared) = match (&args.cmd, args.submission.unwrap_or(Bundled::Student)) {
         (Some(cmd), _) => {
             let timeout = seconds("--timeout", args.timeout)?;
+            // Every process below the harness is the child's: orphans come back to be killed.
+            #[cfg(unix)]
+            properties::process::reaper::adopt_orphans();
             let child = std::sync::Arc::new(properties::process::client::ProcessSubmission::new(cmd, timeout)?);
+            // A child that cannot answer at all is not graded: every check errors at once.
+            match child.probe() {
+                Err(_) if settings.stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::SeqCst)) => {}
+                Err(why) => {
+                    let _ = writeln!(std::io::stderr(), "{why}\nEvery check is reported as errored.");
+                }
+                Ok(()) => {}
+            }
             process = Some(child.clone());
             (format!("process `{cmd}`"), child)
         }
@@ -116,19 +133,27 @@ pub fn grade(args: GradeArgs) -> Result<String, String> {
     // The submission's panics are reported as results; keep their noise off the terminal.
     std::panic::set_hook(Box::new(|_| {}));
     let interactive = std::io::stderr().is_terminal();
-    let report = grade::grade(&sub, &settings, &points, |progress| match progress {
-        Progress::Started { index, total, check } if interactive => eprint!("\r\x1b[2Kgrading: {index}/{total} {}", check.name),
-        Progress::Finished { index, total, .. } if interactive && index + 1 == total => eprintln!("\r\x1b[2Kgrading: {total}/{total}"),
-        // In a log, one line per finished check.
-        Progress::Finished { index, total, result } if !interactive => {
-            eprintln!("[{}/{total}] {} {} ({:.1} / {:.1}, {:.2} s)", index + 1, result.name, result.status.as_str(), result.points, result.max_points, result.duration.as_secs_f64())
-        }
-        _ => {}
+    // Progress never fails the run (a terminal gone with SIGHUP refuses writes).
+    let mut err = std::io::stderr();
+    let report = grade::grade(&sub, &settings, &points, |progress| {
+        let _ = match progress {
+            Progress::Started { index, total, check } if interactive => write!(err, "\r\x1b[2Kgrading: {index}/{total} {}", check.name),
+            Progress::Finished { index, total, .. } if interactive && index + 1 == total => writeln!(err, "\r\x1b[2Kgrading: {total}/{total}"),
+            // In a log, one line per finished check.
+            Progress::Finished { index, total, result } if !interactive => {
+                writeln!(err, "[{}/{total}] {} {} ({:.1} / {:.1}, {:.2} s)", index + 1, result.name, result.status.as_str(), result.points, result.max_points, result.duration.as_secs_f64())
+            }
+            _ => Ok(()),
+        };
     });
     let _ = std::panic::take_hook();
-    // A check abandoned past its budget may still hold the child: stop it now.
+    // A check abandoned past its budget may still hold the child: stop it now, with all
+    // it started, and remove its folder.
     if let Some(child) = &process {
         child.shutdown();
+    }
+    if let Some(why) = &report.incomplete {
+        let _ = writeln!(std::io::stderr(), "{why}: the report covers the checks done so far");
     }
     if let Some(dir) = &args.figures {
         for r in report.results.iter() {

@@ -85,6 +85,12 @@ fn main() -> ExitCode {
             if !out.is_empty() {
                 let _ = writeln!(std::io::stdout().lock(), "{out}");
             }
+            // An interrupted grading, its report written, ends by its signal.
+            #[cfg(unix)]
+            if let Some(signal) = properties::process::interrupt::received() {
+                let _ = std::io::stdout().flush();
+                properties::process::interrupt::end_by(signal);
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {
