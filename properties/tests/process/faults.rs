@@ -409,3 +409,15 @@ fn the_transcript_shows_why_a_request_got_no_reply() {
         assert!(calls[1].request.contains(r#""id":2"#), "{}", calls[1].request);
     }
 }
+
+/// Grading a slow child whose every answer is wrong (long shrinking) prints no notice of
+/// proptest's on stderr.
+#[test]
+fn grading_a_slow_failing_child_prints_no_proptest_notice() {
+    let dir = folder("slow-failing");
+    let (out, results, _) = grade_in(&dir, &["--cmd", &child(&dir, "error 0.02"), "--budget", "0.5"], Duration::from_secs(40));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(statuses(&results).iter().any(|s| s == "failed"), "{results}");
+    assert!(!stderr.contains("Aborting shrinking") && !stderr.contains("proptest"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
