@@ -7,6 +7,11 @@
 //! The schema of every request and reply is `fixtures/protocol.schema.json`.
 
 pub mod client;
+pub mod command;
+#[cfg(unix)]
+pub mod interrupt;
+#[cfg(unix)]
+pub mod reaper;
 pub mod server;
 pub mod wire;
 

@@ -88,7 +88,13 @@ fn main() -> ExitCode {
                 return ExitCode::SUCCESS;
             }
             let mut stdout = std::io::stdout().lock();
-            match writeln!(stdout, "{out}").and_then(|()| stdout.flush()) {
+            let written = writeln!(stdout, "{out}").and_then(|()| stdout.flush());
+            // An interrupted grading, its report written, ends by its signal.
+            #[cfg(unix)]
+            if let Some(signal) = properties::process::interrupt::received() {
+                properties::process::interrupt::end_by(signal);
+            }
+            match written {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(141),
                 Err(e) => {
