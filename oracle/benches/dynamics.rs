@@ -1,4 +1,4 @@
-//! Per-call cost of the dynamics and kinematics of the oracle (`cargo bench -p oracle`).
+//! Per-call cost of the dynamics and kinematics of the oracle (`cargo bench -p midterm-oracle`).
 //!
 //! A small harness without dependencies (`harness = false`): every measured closure reads
 //! its inputs through [`black_box`] and its result goes through [`black_box`]; each
@@ -10,7 +10,7 @@
 //! inertias, read leniently) for the 6R rows, random physical nR chains (the generator of
 //! the tests, `tests/common`) for the scaling rows.
 //!
-//! `cargo bench -p oracle -- <filter>` measures only the rows whose label contains
+//! `cargo bench -p midterm-oracle -- <filter>` measures only the rows whose label contains
 //! `<filter>`. Without `--bench` on the command line (e.g. `cargo test --benches`) every
 //! closure runs once, as a smoke test.
 

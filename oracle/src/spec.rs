@@ -81,13 +81,19 @@ impl RobotSpec {
     /// [`crate::eval::parse_json`] and [`crate::eval::robot_spec`], so a repeated key is an
     /// error) when its name ends in `.json`, TOML otherwise.
     pub fn read(path: &std::path::Path) -> Result<Self> {
-        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
-            let what = path.display().to_string();
-            let text = std::fs::read_to_string(path).map_err(|e| OracleError::Parse { what: what.clone(), why: e.to_string() })?;
-            let value = crate::eval::parse_json(&what, &text)?;
-            crate::eval::robot_spec(&value).map_err(|e| OracleError::Parse { what, why: e.to_string() })
+        let what = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| OracleError::Parse { what: what.clone(), why: e.to_string() })?;
+        Self::parse(&what, &text)
+    }
+
+    /// Parses a robot file's text, JSON if `what` (its name) ends in `.json`, TOML
+    /// otherwise.
+    pub fn parse(what: &str, text: &str) -> Result<Self> {
+        if std::path::Path::new(what).extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
+            let value = crate::eval::parse_json(what, text)?;
+            crate::eval::robot_spec(&value).map_err(|e| OracleError::Parse { what: what.into(), why: e.to_string() })
         } else {
-            crate::exam::fixture::read_toml(path)
+            crate::exam::fixture::parse_toml(what, text)
         }
     }
 

@@ -5,7 +5,7 @@ use oracle::exam::answers::Answers;
 use oracle::exam::ex1::Ex1Fixture;
 use oracle::exam::fixture::read_toml;
 
-const EXAM: &str = include_str!("../../fixtures/ex1.toml");
+const EXAM: &str = include_str!("../fixtures/ex1.toml");
 
 /// The `toml` crate refuses a key given twice (unlike serde_json): the error says so and
 /// where.

@@ -10,7 +10,7 @@ use oracle::kinematics::forward_kinematics;
 use std::f64::consts::PI;
 
 fn doc() -> String {
-    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/discrepancies.md")).expect("docs/discrepancies.md exists")
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/discrepancies.md")).expect("docs/discrepancies.md exists")
 }
 
 /// `x` to 4 decimals, as the document writes it.

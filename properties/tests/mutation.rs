@@ -89,7 +89,7 @@ fn no_mutant_is_graded_outside_the_hypotheses() {
 /// The README's table of which checks catch which mutant is this run's.
 #[test]
 fn the_readme_table_lists_the_checks_that_catch_each_mutant() {
-    let readme = include_str!("../../README.md");
+    let readme = include_str!("../README.md");
     let table = catch_table();
     eprintln!("{table}");
     assert!(readme.contains(&table), "the README's mutant table is out of date; this run gives:\n\n{table}");

@@ -88,10 +88,8 @@ impl Ex1Fixture {
 
     /// The exam's own data.
     pub fn exam() -> Result<Self> {
-        let path = super::fixture::fixtures_dir().join("ex1.toml");
-        let f: Ex1Fixture = super::fixture::read_toml(&path)?;
-        f.validate()?;
-        Ok(f)
+        let (what, text) = super::fixture::Source::Exam.read("ex1.toml")?;
+        Self::from_toml(&what, &text)
     }
 
     /// `q₀` in radians.

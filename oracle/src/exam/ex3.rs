@@ -38,19 +38,23 @@ pub struct Ex3Fixture {
 impl Ex3Fixture {
     /// Reads a fixture; its `robot` path is relative to the fixture's folder.
     pub fn read(path: &Path) -> Result<Self> {
-        let what = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| OracleError::Parse { what: what.clone(), why: e.to_string() })?;
+        Self::parse(super::fixture::Source::of(path), path.file_name().unwrap_or_default())
+    }
+
+    /// The fixture `name` of `source`, with the robot file it names from the same source.
+    pub fn parse(source: super::fixture::Source<'_>, name: impl AsRef<Path>) -> Result<Self> {
+        let (what, text) = source.read(name)?;
         let file: Ex3File = parse_toml(&what, &text)?;
-        let robot_path = path.parent().unwrap_or(Path::new(".")).join(&file.robot);
-        let robot = RobotSpec::read(&robot_path)?;
+        let (robot_what, robot_text) = source.read(&file.robot)?;
+        let robot = RobotSpec::parse(&robot_what, &robot_text)?;
         let f = Ex3Fixture { robot, q: file.q.iter().map(|a| a.0).collect(), wrench: file.wrench };
         f.validate()?;
         Ok(f)
     }
 
-    /// The exam's fixture, `fixtures/ex3.toml`.
+    /// The exam's fixture, `fixtures/ex3.toml` with `fixtures/puma560.toml`, compiled in.
     pub fn exam() -> Result<Self> {
-        Self::read(&super::fixture::fixtures_dir().join("ex3.toml"))
+        Self::parse(super::fixture::Source::Exam, "ex3.toml")
     }
 
     /// Checks that `q` has one finite entry per joint and the wrench six finite entries.

@@ -81,15 +81,18 @@ impl Ex4Fixture {
     /// Reads a fixture; `robot` names an Exercise-2 fixture (its `[parameters]`), relative
     /// to this file's folder.
     pub fn read(path: &Path) -> Result<Self> {
-        let what = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| OracleError::Parse { what: what.clone(), why: e.to_string() })?;
+        Self::parse(super::fixture::Source::of(path), path.file_name().unwrap_or_default())
+    }
+
+    /// The fixture `name` of `source`, with the robot it names from the same source.
+    pub fn parse(source: super::fixture::Source<'_>, name: impl AsRef<Path>) -> Result<Self> {
+        let (what, text) = source.read(name)?;
         let file: Ex4File = parse_toml(&what, &text)?;
         let parameters = match (&file.robot, file.parameters) {
             (None, Some(p)) => p,
             (Some(robot), None) => {
-                let robot_path = path.parent().unwrap_or(Path::new(".")).join(robot);
-                let robot_text = std::fs::read_to_string(&robot_path).map_err(|e| OracleError::Parse { what: robot_path.display().to_string(), why: e.to_string() })?;
-                let params: ParametersOnly = parse_toml(&robot_path.display().to_string(), &robot_text)?;
+                let (robot_what, robot_text) = source.read(robot)?;
+                let params: ParametersOnly = parse_toml(&robot_what, &robot_text)?;
                 params.parameters
             }
             _ => return Err(OracleError::Parse { what, why: "give either `robot = \"ex2-fixture.toml\"` or a `[parameters]` table, not both".into() }),
@@ -105,9 +108,9 @@ impl Ex4Fixture {
         Ok(f)
     }
 
-    /// The exam's fixture, `fixtures/ex4.toml` (the robot of `fixtures/ex2.toml`).
+    /// The exam's fixture, `fixtures/ex4.toml` (the robot of `fixtures/ex2.toml`), compiled in.
     pub fn exam() -> Result<Self> {
-        Self::read(&super::fixture::fixtures_dir().join("ex4.toml"))
+        Self::parse(super::fixture::Source::Exam, "ex4.toml")
     }
 
     /// The fixture as TOML, with the parameters inline.

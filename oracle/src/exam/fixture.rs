@@ -112,7 +112,52 @@ fn redact_quoted(s: &str) -> String {
     out
 }
 
-/// The repository's `fixtures/` folder.
+/// The package's `fixtures/` folder (in the repository, a link to the top-level one).
 pub fn fixtures_dir() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("fixtures")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures")
+}
+
+/// The exam's own fixtures, compiled in: the exercises solve from them wherever the
+/// program runs (a published crate, a binary copied to a grading container).
+const EXAM_FILES: &[(&str, &str)] = &[
+    ("ex1.toml", include_str!("../../fixtures/ex1.toml")),
+    ("ex2.toml", include_str!("../../fixtures/ex2.toml")),
+    ("ex3.toml", include_str!("../../fixtures/ex3.toml")),
+    ("ex4.toml", include_str!("../../fixtures/ex4.toml")),
+    ("puma560.toml", include_str!("../../fixtures/puma560.toml")),
+];
+
+/// Where a fixture's files come from: the exam's compiled-in set, or a folder on disk (a
+/// fixture's references, such as `robot = "puma560.toml"`, are relative to its folder).
+#[derive(Clone, Copy, Debug)]
+pub enum Source<'a> {
+    /// The exam's fixtures ([`EXAM_FILES`]), named `fixtures/<file>` in messages.
+    Exam,
+    /// Files of this folder.
+    Folder(&'a Path),
+}
+
+impl Source<'_> {
+    /// The text of `name` and how to name it in messages.
+    pub fn read(self, name: impl AsRef<Path>) -> Result<(String, String)> {
+        let name = name.as_ref();
+        match self {
+            Source::Exam => EXAM_FILES
+                .iter()
+                .find(|(file, _)| Path::new(file) == name)
+                .map(|(file, text)| (format!("fixtures/{file}"), text.to_string()))
+                .ok_or_else(|| OracleError::Parse { what: format!("fixtures/{}", name.display()), why: "not one of the exam's fixtures".into() }),
+            Source::Folder(dir) => {
+                let path = dir.join(name);
+                let what = path.display().to_string();
+                let text = std::fs::read_to_string(&path).map_err(|e| OracleError::Parse { what: what.clone(), why: e.to_string() })?;
+                Ok((what, text))
+            }
+        }
+    }
+
+    /// The source of a file's references: its own folder.
+    pub fn of(path: &Path) -> Source<'_> {
+        Source::Folder(path.parent().unwrap_or(Path::new(".")))
+    }
 }

@@ -91,11 +91,11 @@ impl Points {
         Points::parse(&path.display().to_string(), &text)
     }
 
-    /// `MIDTERM_POINTS` if set, else the repository's `fixtures/points.toml`.
+    /// `MIDTERM_POINTS` if set, else the repository's `fixtures/points.toml` (compiled in).
     pub fn default_file() -> Result<Points, HarnessError> {
         match std::env::var_os("MIDTERM_POINTS") {
             Some(p) => Points::read(Path::new(&p)),
-            None => Points::read(&oracle::exam::fixture::fixtures_dir().join("points.toml")),
+            None => Points::parse("fixtures/points.toml", include_str!("../../fixtures/points.toml")),
         }
     }
 

@@ -8,10 +8,10 @@ use std::path::Path;
 /// Significant digits of floats in snapshots.
 pub const SNAPSHOT_DIGITS: usize = 10;
 
-/// insta settings: snapshots in `<repo>/snapshots`, no module prefix.
+/// insta settings: snapshots in the package's `snapshots/` (the repository's, linked), no module prefix.
 pub fn snapshot_settings() -> insta::Settings {
     let mut s = insta::Settings::clone_current();
-    s.set_snapshot_path(Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("snapshots"));
+    s.set_snapshot_path(Path::new(env!("CARGO_MANIFEST_DIR")).join("snapshots"));
     s.set_prepend_module_to_snapshot(false);
     s
 }

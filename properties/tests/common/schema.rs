@@ -1,3 +1,4 @@
+#![allow(dead_code)] // each test binary uses a part of it
 //! A validator for the subset of JSON Schema 2020-12 that the schemas in `fixtures/` use
 //! (`protocol.schema.json`, `gradescope-results.schema.json`), so that each is checked
 //! against real traffic and real exports.
@@ -22,7 +23,7 @@ pub struct Schema {
 impl Schema {
     /// `fixtures/<file>`, with every keyword checked to be one this validator implements.
     pub fn load(file: &str) -> Schema {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures").join(file);
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures").join(file);
         let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let root: Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: not JSON: {e}", path.display()));
         let schema = Schema { root };

@@ -89,10 +89,8 @@ impl Ex2Fixture {
 
     /// The exam's fixture, `fixtures/ex2.toml`.
     pub fn exam() -> Result<Self> {
-        let path = super::fixture::fixtures_dir().join("ex2.toml");
-        let f: Ex2Fixture = super::fixture::read_toml(&path)?;
-        f.validate()?;
-        Ok(f)
+        let (what, text) = super::fixture::Source::Exam.read("ex2.toml")?;
+        Self::from_toml(&what, &text)
     }
 
     /// Checks shapes, finiteness, physical sense and the accepted ranges of the module

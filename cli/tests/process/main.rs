@@ -1,7 +1,7 @@
 //! The process protocol end to end: the oracle served by `midterm serve` scores 100 %; a
 //! child that crashes, hangs or writes garbage is reported, never fatal.
 
-#[path = "../common/schema.rs"]
+#[path = "../../../properties/tests/common/schema.rs"]
 mod schema;
 mod faults;
 mod serve;

@@ -1,4 +1,4 @@
-//! Cost of one call over the process protocol (`cargo bench -p properties --bench protocol`).
+//! Cost of one call over the process protocol (`cargo bench -p midterm-cli --bench protocol`).
 //!
 //! A check graded with `--cmd` makes one JSON-RPC round trip per contract call; this measures
 //! that round trip against `midterm serve` (the oracle, so the numbers are the protocol's own
