@@ -1,8 +1,59 @@
-//! # properties
+//! # midterm-harness (library `properties`)
 //!
-//! The exam's results as theorems over random robots and states (proptest), the
-//! strategies that generate well-posed inputs, and the grading contract that lets any
-//! implementation be checked against them.
+//! The results of the Robotics 2 midterm of 24 April 2024 as theorems over random robots
+//! and states (proptest), the strategies that generate well-posed inputs, and a grading
+//! contract that checks any implementation against the theorems and against the reference
+//! implementation, [`oracle`] (`midterm-oracle`):
+//!
+//! - [`contract`]: the traits a submission implements (`Redundancy`, `Dynamics`,
+//!   `Ex2Model`, `EnergyDecrease`); every method defaults to "not implemented";
+//! - [`grade!`]: one `#[test]` per check of the contracts (or checks) you select;
+//! - [`mod@grade`]: the checks, the runner (fixed seeds, shrinking inside the hypotheses, time
+//!   budgets), the report and its Gradescope export;
+//! - [`theorems`] and [`strategies`]: the claims and their well-posed inputs;
+//! - [`process`]: the same checks against a program in any language, over JSON-RPC 2.0.
+//!
+//! Conventions (standard DH, Jacobians `6×n` with linear rows first in the base frame, the
+//! wrench the end-effector exerts on the environment) are those of [`oracle`].
+//!
+//! ## A maintainer's use
+//!
+//! A crate that computes dynamics adds the harness as a dev-dependency and, in
+//! `tests/grade.rs`, implements [`contract::Dynamics`] for a type of its own by calling its
+//! library, then lets `grade!` generate the tests of the methods it provides:
+//!
+//! ```
+//! use properties::contract::{Answer, Dynamics};
+//! use properties::faer::Mat;
+//! use properties::oracle::dynamics::Robot;
+//!
+//! /// My library's dynamics (here, for the example, the oracle's own functions).
+//! struct MyDynamics;
+//!
+//! impl Dynamics for MyDynamics {
+//!     /// `M(q)`, `n×n`.
+//!     fn inertia_matrix(&self, robot: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
+//!         Ok(properties::oracle::dynamics::inertia_matrix(robot, q)?)
+//!     }
+//!     /// `g(q) = ∂U/∂q`.
+//!     fn gravity_terms(&self, robot: &Robot, q: &[f64]) -> Answer<Vec<f64>> {
+//!         Ok(properties::oracle::dynamics::gravity_terms(robot, q)?)
+//!     }
+//! }
+//!
+//! // One #[test] per named check; `only: [Dynamics]` alone would also grade the methods
+//! // left out, as "not implemented".
+//! properties::grade!(MyDynamics, only: [Dynamics], checks: [dynamics_m_matches_oracle, dynamics_g_matches_oracle]);
+//! # fn main() {
+//! #     // What `cargo test` runs for each generated test:
+//! #     properties::grade::run::run_selected_as_test("dynamics_m_matches_oracle", &["Dynamics"], __midterm_graded_submission());
+//! #     properties::grade::run::run_selected_as_test("dynamics_g_matches_oracle", &["Dynamics"], __midterm_graded_submission());
+//! # }
+//! ```
+//!
+//! `cargo test` then runs `dynamics_m_matches_oracle` and `dynamics_g_matches_oracle`; a
+//! failure prints the claim, the shrunk robot and state, expected against obtained, and the
+//! seed. `MIDTERM_SEED` pins the seed and `MIDTERM_CASE_SCALE` raises the number of cases.
 //!
 //! Data flows one way: fixtures → oracle → theorems → checks.
 
@@ -28,7 +79,12 @@ pub use oracle;
 /// ```text
 /// properties::grade!(MySubmission);                                  // every check
 /// properties::grade!(MySubmission, only: [Redundancy, EnergyDecrease]); // some contracts
+/// properties::grade!(MyDynamics, only: [Dynamics], checks: [dynamics_m_matches_oracle]); // some checks
 /// ```
+///
+/// With `checks: [...]`, only the named checks become tests (a crate that provides some
+/// methods of a trait, graded on them in its CI); a name that is not a check of the
+/// selected contracts fails its test with the valid names.
 ///
 /// The submission's type implements the selected contract traits only (wrapped in a
 /// [`contract::selection::Selection`], which answers "not implemented" for the others) and
@@ -43,6 +99,9 @@ macro_rules! grade {
     ($submission:expr, only: [$($contract:ident),* $(,)?]) => {
         $crate::__grade_select!(($submission) [$($contract)*] [Unselected Unselected Unselected Unselected] $($contract)*);
     };
+    ($submission:expr, only: [$($contract:ident),* $(,)?], checks: [$($check:ident),* $(,)?]) => {
+        $crate::__grade_select!(($submission) (checks [$($contract)*] $($check)*) [Unselected Unselected Unselected Unselected] $($contract)*);
+    };
 }
 
 /// Reads the `only:` list into one marker per contract (in the order Redundancy,
@@ -56,6 +115,19 @@ macro_rules! __grade_select {
             ::std::sync::Arc::new(Selection::<_, $r, $d, $x, $e>::new($submission))
         }
         $($crate::__grade_tests!($contract);)*
+    };
+    (($submission:expr) (checks [$($contract:ident)*] $($check:ident)*) [$r:ident $d:ident $x:ident $e:ident]) => {
+        fn __midterm_graded_submission() -> $crate::grade::Shared {
+            use $crate::contract::selection::{Selected, Selection, Unselected};
+            ::std::sync::Arc::new(Selection::<_, $r, $d, $x, $e>::new($submission))
+        }
+        const __MIDTERM_CONTRACTS: &[&str] = &[$(stringify!($contract)),*];
+        $(
+            #[test]
+            fn $check() {
+                $crate::grade::run::run_selected_as_test(stringify!($check), __MIDTERM_CONTRACTS, __midterm_graded_submission());
+            }
+        )*
     };
     (($submission:expr) $all:tt [$r:ident $d:ident $x:ident $e:ident] Redundancy $($rest:ident)*) => {
         $crate::__grade_select!(($submission) $all [Selected $d $x $e] $($rest)*);

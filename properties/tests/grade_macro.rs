@@ -37,3 +37,37 @@ fn unselected_contracts_generate_no_tests() {
     let registry = properties::grade::registry().len();
     assert_eq!(list.lines().filter(|l| !l.contains("::") && l.ends_with(": test")).count(), registry + 4 + 1, "{list}");
 }
+
+/// A crate that provides two methods of `Dynamics` is graded on the checks of those two
+/// only, with `checks: [...]`; a name that is not a check of the selected contracts fails
+/// its test with the valid names.
+mod some_checks {
+    use properties::contract::{Answer, Dynamics};
+    use properties::faer::Mat;
+    use properties::oracle::dynamics::{gravity_terms, inertia_matrix, Robot};
+
+    pub struct InertiaAndGravity;
+
+    impl Dynamics for InertiaAndGravity {
+        fn inertia_matrix(&self, robot: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
+            Ok(inertia_matrix(robot, q)?)
+        }
+        fn gravity_terms(&self, robot: &Robot, q: &[f64]) -> Answer<Vec<f64>> {
+            Ok(gravity_terms(robot, q)?)
+        }
+    }
+
+    properties::grade!(InertiaAndGravity, only: [Dynamics], checks: [dynamics_m_matches_oracle, dynamics_g_matches_oracle]);
+
+    #[test]
+    #[should_panic(expected = "there is no check named `dynamics_m_matches_oracel`; the checks of [\"Dynamics\"] are: dynamics_inertia_matrix_spd")]
+    fn a_misspelt_check_fails_with_the_valid_names() {
+        properties::grade::run::run_selected_as_test("dynamics_m_matches_oracel", &["Dynamics"], __midterm_graded_submission());
+    }
+
+    #[test]
+    #[should_panic(expected = "`ex4_bang_bang` is a check of EnergyDecrease, which is not in only")]
+    fn a_check_of_an_unselected_contract_fails() {
+        properties::grade::run::run_selected_as_test("ex4_bang_bang", &["Dynamics"], __midterm_graded_submission());
+    }
+}
