@@ -13,37 +13,47 @@ use oracle::dynamics::Robot;
 
 /// Newton–Euler and the dynamic model of a serial DH robot.
 pub trait Dynamics {
-    /// `NE_α(q, q̇, q̈; F_e)`: with `gravity = false` this is the exam's `NE₀`.
+    /// Newton–Euler at `(q, q̇, q̈)` (n entries each):
+    /// `τ = M(q) q̈ + c(q, q̇) + g(q) + J(q)ᵀ F_e`, n entries (N·m for a revolute joint, N for
+    /// a prismatic one). `gravity = false` drops `g` whatever the robot's gravity vector (the
+    /// exam's `NE₀`); `wrench = None` is `F_e = 0`, `Some([f_x, f_y, f_z, μ_x, μ_y, μ_z])` the
+    /// wrench the end-effector exerts on the environment, base frame, moment about `O_n`.
     fn inverse_dynamics(&self, robot: &Robot, q: &[f64], dq: &[f64], ddq: &[f64], gravity: bool, wrench: Option<[f64; 6]>) -> Answer<Vec<f64>> {
         let _ = (robot, q, dq, ddq, gravity, wrench);
         Err(Unavailable::NotImplemented)
     }
-    /// `M(q)` (n×n).
+    /// The inertia matrix `M(q)`: n×n, symmetric positive definite.
     fn inertia_matrix(&self, robot: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
         let _ = (robot, q);
         Err(Unavailable::NotImplemented)
     }
-    /// `c(q, q̇)`: centrifugal and Coriolis terms.
+    /// `c(q, q̇)` (n entries): the centrifugal and Coriolis terms, `NE₀(q, q̇, 0)` with no
+    /// wrench.
     fn velocity_terms(&self, robot: &Robot, q: &[f64], dq: &[f64]) -> Answer<Vec<f64>> {
         let _ = (robot, q, dq);
         Err(Unavailable::NotImplemented)
     }
-    /// `g(q)`.
+    /// `g(q) = (∂U/∂q)ᵀ` (n entries) for the robot's gravity vector: the efforts that hold
+    /// the robot at rest, `NE(q, 0, 0)` with no wrench.
     fn gravity_terms(&self, robot: &Robot, q: &[f64]) -> Answer<Vec<f64>> {
         let _ = (robot, q);
         Err(Unavailable::NotImplemented)
     }
-    /// A factorization `S(q, q̇)` with `S q̇ = c` and `Ṁ − 2S` skew-symmetric (Christoffel).
+    /// The Christoffel factorization `S(q, q̇)` (n×n), `S_ij = Σ_k Γ_ijk q̇_k` with
+    /// `Γ_ijk = ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)`: `S q̇ = c` and `Ṁ − 2S` is
+    /// skew-symmetric (checked against the submission's own `M` and `c`).
     fn factorization(&self, robot: &Robot, q: &[f64], dq: &[f64]) -> Answer<Mat<f64>> {
         let _ = (robot, q, dq);
         Err(Unavailable::NotImplemented)
     }
-    /// Geometric Jacobian of frame `n` (6×n, linear rows first, base frame).
+    /// The geometric Jacobian of frame `n` of `robot.chain()` at `q`: 6×n, base frame, linear
+    /// rows first, as [`Redundancy::end_effector_jacobian`](super::Redundancy::end_effector_jacobian).
     fn jacobian(&self, robot: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
         let _ = (robot, q);
         Err(Unavailable::NotImplemented)
     }
-    /// Kinetic and potential energy `(T, U)`: `U = −Σ_i m_i gᵀ p_ci` with `p_ci` the centre
+    /// Kinetic and potential energy `(T, U)`, in that order (joules): `T = ½ q̇ᵀ M q̇`, and
+    /// `U = −Σ_i m_i gᵀ p_ci` (here `g` is the robot's gravity vector) with `p_ci` the centre
     /// of mass of link `i` in the base frame. Its reference is the base origin (`U = 0` when
     /// every centre of mass lies in the plane through `O_0` orthogonal to `g`), with no
     /// constant added: not `U(q) − U(q₀)` for a home configuration `q₀`.

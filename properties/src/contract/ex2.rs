@@ -5,57 +5,66 @@ use super::{Answer, Unavailable};
 use faer::Mat;
 pub use oracle::exam::ex2::closed_form::Ex2Parameters;
 
-/// Every deliverable of Exercise 2.
+/// Every deliverable of Exercise 2. Vectors have 2 entries and matrices are 2×2 unless
+/// said otherwise; `g(q)` and every torque include gravity `(−g₀, 0, 0)`.
 pub trait Ex2Model {
-    /// The dynamic coefficients `a` of a minimal linear parametrization (any valid choice:
-    /// the checks only require `Y a = τ` with `p = 6` independent columns).
+    /// The dynamic coefficients `a` (6 entries) of a minimal linear parametrization
+    /// `τ = Y(q, q̇, q̈) a`, with `g₀` known (any valid choice: the checks only require
+    /// `Y a = τ` with `p = 6` independent columns).
     fn coefficients(&self, p: &Ex2Parameters) -> Answer<Vec<f64>> {
         let _ = p;
         Err(Unavailable::NotImplemented)
     }
-    /// The regressor `Y(q, q̇, q̈)` (2×p) matching [`Ex2Model::coefficients`].
+    /// The regressor `Y(q, q̇, q̈)` (2×6) matching [`Ex2Model::coefficients`]: `Y a` is the
+    /// Newton–Euler torque at that state, and `Y` stacked over random states has rank 6.
     fn regressor(&self, p: &Ex2Parameters, q: [f64; 2], dq: [f64; 2], ddq: [f64; 2]) -> Answer<Mat<f64>> {
         let _ = (p, q, dq, ddq);
         Err(Unavailable::NotImplemented)
     }
-    /// `M(q)`.
+    /// The inertia matrix `M(q)` (2×2).
     fn inertia_matrix(&self, p: &Ex2Parameters, q: [f64; 2]) -> Answer<Mat<f64>> {
         let _ = (p, q);
         Err(Unavailable::NotImplemented)
     }
-    /// `c(q, q̇)`.
+    /// The centrifugal and Coriolis terms `c(q, q̇)`.
     fn velocity_terms(&self, p: &Ex2Parameters, q: [f64; 2], dq: [f64; 2]) -> Answer<Vec<f64>> {
         let _ = (p, q, dq);
         Err(Unavailable::NotImplemented)
     }
-    /// A factorization `S(q, q̇)` with `S q̇ = c` and `Ṁ − 2S` skew-symmetric.
+    /// A factorization `S(q, q̇)` (2×2) with `S q̇ = c` and `Ṁ − 2S` skew-symmetric (checked
+    /// against the submission's own `M` and `c`).
     fn factorization(&self, p: &Ex2Parameters, q: [f64; 2], dq: [f64; 2]) -> Answer<Mat<f64>> {
         let _ = (p, q, dq);
         Err(Unavailable::NotImplemented)
     }
-    /// `g(q)`.
+    /// The gravity terms `g(q) = (∂U/∂q)ᵀ`.
     fn gravity_terms(&self, p: &Ex2Parameters, q: [f64; 2]) -> Answer<Vec<f64>> {
         let _ = (p, q);
         Err(Unavailable::NotImplemented)
     }
-    /// `τ_d(t)` for `q_d(t) = (2t, π/4)`.
+    /// The torque `τ_d(t) = M q̈_d + c + g` that makes the robot follow `q_d(t) = (2t, π/4)`
+    /// (`q̇_d = (2, 0)`, `q̈_d = 0`), at time `t` (s).
     fn desired_torque(&self, p: &Ex2Parameters, t: f64) -> Answer<Vec<f64>> {
         let _ = (p, t);
         Err(Unavailable::NotImplemented)
     }
-    /// Every unforced equilibrium `q_e` (`g(q_e) = 0`), each once, in any order. Angles are
-    /// compared modulo 2π: any representative passes (`(−π, π]`, `[0, 2π)`, …).
+    /// Every unforced equilibrium `q_e = [q₁, q₂]` (`g(q_e) = 0`), each once, in any order.
+    /// Angles are compared modulo 2π: any representative passes (`(−π, π]`, `[0, 2π)`, …).
     fn equilibria(&self, p: &Ex2Parameters) -> Answer<Vec<[f64; 2]>> {
         let _ = p;
         Err(Unavailable::NotImplemented)
     }
-    /// Parameters for which `g(q) ≡ 0` (changing only centres of mass).
+    /// Parameters for which `g(q) ≡ 0`, changing only the centres of mass (`rc1`, `rc2x`):
+    /// lengths, masses, inertias and `g₀` must be returned unchanged, and the result must be
+    /// a physically valid robot.
     fn balancing(&self, p: &Ex2Parameters) -> Answer<Ex2Parameters> {
         let _ = p;
         Err(Unavailable::NotImplemented)
     }
     /// For a gravity-balanced parameter set `p`, at rest at `q` with `τ = 0`, the tip
-    /// acceleration `(p̈_y, p̈_z)` under a tip force `(F_y, F_z)` in the `(y₀, z₀)` plane.
+    /// acceleration `(p̈_y, p̈_z)` (m/s², base frame; the tip is `O_2`) under a force
+    /// `(0, F_y, F_z)` (N, base frame) applied *to* the tip:
+    /// `p̈_yz = J_yz M⁻¹ J_yzᵀ F`, `J_yz` the `y, z` rows of the linear Jacobian.
     fn tip_acceleration(&self, p: &Ex2Parameters, q: [f64; 2], force: [f64; 2]) -> Answer<Vec<f64>> {
         let _ = (p, q, force);
         Err(Unavailable::NotImplemented)

@@ -24,6 +24,7 @@ pub struct Selection<T, R, D, X, E> {
 }
 
 impl<T, R, D, X, E> Selection<T, R, D, X, E> {
+    /// Wraps `submission`; the type parameters `R, D, X, E` say which traits forward to it.
     pub fn new(submission: T) -> Self {
         Selection { submission, selected: PhantomData }
     }
