@@ -1,6 +1,7 @@
 //! Comparing numbers with one tolerance policy and precise messages.
 //!
-//! Policy: `got` matches `expected` when `|got − expected| ≤ abs + rel·|expected|`, with
+//! Policy: `got` matches `expected` when it is finite and `|got − expected| ≤ abs` or
+//! `|got − expected| ≤ rel·max(|got|, |expected|)` ([`Tol::matches`]), with
 //! `abs = rel · scale` where `scale` is the magnitude of the problem's data (e.g. the
 //! largest entry of the matrices involved, at least 1). Defaults: `rel = 1e-8`.
 //!
@@ -14,7 +15,9 @@ use crate::outcome::CaseError;
 /// Relative and absolute tolerance.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tol {
+    /// Relative tolerance, a fraction of `max(|got|, |expected|)`.
     pub rel: f64,
+    /// Absolute tolerance, in the units of the compared numbers.
     pub abs: f64,
 }
 
@@ -32,6 +35,8 @@ impl Tol {
         let rel = rel * tolerance_factor();
         Tol { rel, abs: rel * scale.abs().max(1.0) }
     }
+    /// `got` is finite and `|got − expected| ≤ abs` or `≤ rel·max(|got|, |expected|)`
+    /// (approx's `relative_eq!`).
     pub fn matches(&self, got: f64, expected: f64) -> bool {
         got.is_finite() && approx::relative_eq!(got, expected, epsilon = self.abs, max_relative = self.rel)
     }

@@ -27,6 +27,7 @@ pub const TOLERANCE_RANGE: RangeInclusive<f64> = 1e-3..=1e6;
 /// The RNG seed of a grading run, and the text it came from when it was derived from one.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Seed {
+    /// The seed of proptest's RNG (`RngSeed::Fixed`) for every property check.
     pub value: u64,
     /// The student id (or other text) the seed was hashed from, if any.
     pub from: Option<String>,

@@ -8,10 +8,25 @@ use thiserror::Error;
 pub enum HarnessError {
     /// A setting (environment variable or option) that does not parse or is out of range.
     #[error("{setting} = {value:?}: {why}; accepted: {accepted}")]
-    Setting { setting: String, value: String, why: String, accepted: String },
+    Setting {
+        /// The environment variable or option (`MIDTERM_CASE_SCALE`, `--seed-from`, …).
+        setting: String,
+        /// The text it was given.
+        value: String,
+        /// What is wrong with it (`not a number`, `out of range`, `empty`, …).
+        why: String,
+        /// The values it accepts (`a number from 0.01 to 100`, …).
+        accepted: String,
+    },
     /// A points file that cannot be read or says something invalid.
     #[error("points file {file}: {why}")]
-    Points { file: String, why: String },
+    Points {
+        /// The file's path, or `fixtures/points.toml` for the compiled-in default.
+        file: String,
+        /// What is wrong: the TOML or I/O error, an unknown check name, invalid points, a
+        /// total that is not finite.
+        why: String,
+    },
 }
 
 impl From<HarnessError> for String {

@@ -13,7 +13,9 @@ use std::time::{Duration, Instant};
 /// reply, in parentheses).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Call {
+    /// The request line as sent (one JSON-RPC object).
     pub request: String,
+    /// The reply line as received, or why there was none, in parentheses.
     pub reply: String,
 }
 

@@ -37,18 +37,34 @@ pub enum Kind {
 /// The outcome of running one check once.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Verdict {
+    /// The claim held on every case (a frozen check: on the exam's data).
     Passed,
-    /// The claim is false for the submission: the message, the shrunk input and, for a
-    /// planar configuration, an SVG drawing of it.
-    /// `calls`: for a submission that speaks a protocol, the requests and replies of the
-    /// minimal case as they happened, to replay against it (empty in process).
-    Failed { message: String, counterexample: Option<String>, figure: Option<String>, calls: Vec<context::Call> },
+    /// The claim is false for the submission.
+    Failed {
+        /// What differs on the minimal case (first differing entry, both values).
+        message: String,
+        /// The shrunk minimal input (`{:#?}`); `None` for a frozen check.
+        counterexample: Option<String>,
+        /// An SVG drawing of the minimal case, for a planar configuration.
+        figure: Option<String>,
+        /// For a submission that speaks a protocol, the requests and replies of the minimal
+        /// case as they happened, to replay against it (empty in process).
+        calls: Vec<context::Call>,
+    },
     /// A method the check needs is not implemented.
-    NotImplemented { message: String },
+    NotImplemented {
+        /// `method: not implemented`, naming the first missing method.
+        message: String,
+    },
     /// The check could not run to its end: the submission did not answer (a child that
-    /// hangs or cannot start: `calls` is the traffic up to then), the time budget ran out,
-    /// a panic outside a case, an interrupt.
-    Errored { message: String, calls: Vec<context::Call> },
+    /// hangs or cannot start), the time budget ran out, a panic outside a case, an
+    /// interrupt.
+    Errored {
+        /// Why the check stopped.
+        message: String,
+        /// The traffic with a protocol submission up to then (empty in process).
+        calls: Vec<context::Call>,
+    },
 }
 
 /// A named, documented check.
@@ -63,6 +79,7 @@ pub struct Check {
     pub contract: &'static str,
     /// The claim, in one sentence.
     pub claim: &'static str,
+    /// What the check compares.
     pub kind: Kind,
     /// Points when no points file says otherwise.
     pub default_points: f64,

@@ -19,14 +19,20 @@ use std::path::Path;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Visibility {
+    /// Shown to the student at once (the default).
     #[default]
     Visible,
+    /// Never shown to the student.
     Hidden,
+    /// Shown after the assignment's due date.
     AfterDueDate,
+    /// Shown once the grades are published.
     AfterPublished,
 }
 
 impl Visibility {
+    /// Gradescope's name: `visible`, `hidden`, `after_due_date`, `after_published` (the
+    /// points file's spelling too).
     pub fn as_str(self) -> &'static str {
         match self {
             Visibility::Visible => "visible",
@@ -86,6 +92,8 @@ impl Points {
         Ok(points)
     }
 
+    /// Reads and parses ([`Points::parse`]) the points file at `path`; an unreadable file is
+    /// [`HarnessError::Points`] too.
     pub fn read(path: &Path) -> Result<Points, HarnessError> {
         let text = std::fs::read_to_string(path).map_err(|e| HarnessError::Points { file: path.display().to_string(), why: e.to_string() })?;
         Points::parse(&path.display().to_string(), &text)
@@ -104,6 +112,7 @@ impl Points {
         self.entries.get(name).and_then(|e| e.0).unwrap_or(default)
     }
 
+    /// Visibility of a check ([`Visibility::Visible`] if the file does not say).
     pub fn visibility(&self, name: &str) -> Visibility {
         self.entries.get(name).map(|e| e.1).unwrap_or_default()
     }

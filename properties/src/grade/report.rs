@@ -8,13 +8,21 @@ use std::time::Duration;
 /// Status of one check.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Status {
+    /// The claim held: full points.
     Passed,
+    /// The claim is false for the submission: 0 points, with what differs and the minimal
+    /// input.
     Failed,
+    /// A method the check needs is not implemented: 0 points, reported as such and never
+    /// as a wrong answer.
     NotImplemented,
+    /// The check could not run to its end (no answer, time budget, interrupt): 0 points.
     Errored,
 }
 
 impl Status {
+    /// `passed`, `failed`, `not implemented` or `errored`: the table's status column and the
+    /// first Gradescope tag.
     pub fn as_str(self) -> &'static str {
         match self {
             Status::Passed => "passed",
@@ -28,24 +36,37 @@ impl Status {
 /// The result of one check.
 #[derive(Clone, Debug)]
 pub struct CheckResult {
+    /// The check's name ([`Check::name`]).
     pub name: &'static str,
+    /// The exercise or topic, the table's section header.
     pub topic: &'static str,
+    /// The check's claim, in one sentence.
     pub claim: &'static str,
+    /// What the check compares.
     pub kind: Kind,
+    /// How the check ended.
     pub status: Status,
+    /// Points earned: `max_points` if passed, else 0 (no partial credit within a check).
     pub points: f64,
+    /// The check's points: the points file's value, else [`Check::default_points`].
     pub max_points: f64,
+    /// What differs, or why the check did not run to its end; empty when passed.
     pub message: String,
+    /// The shrunk minimal input of a failed property check.
     pub counterexample: Option<String>,
     /// For a submission that speaks a protocol, the traffic of the reported case.
     pub calls: Vec<Call>,
     /// SVG drawing of the failing planar configuration.
     pub figure: Option<String>,
+    /// Wall-clock time of the check (zero for a check not run).
     pub duration: Duration,
+    /// Gradescope's visibility of the check, from the points file.
     pub visibility: Visibility,
 }
 
 impl CheckResult {
+    /// The result of `check` from its verdict and time, with its points and visibility
+    /// from `points`.
     pub fn new(check: &Check, verdict: Verdict, duration: Duration, points: &Points) -> Self {
         let max_points = points.points(check.name, check.default_points);
         let (status, message, counterexample, figure, calls) = match verdict {
@@ -95,7 +116,9 @@ impl CheckResult {
 /// All results of a grading run.
 #[derive(Clone, Debug)]
 pub struct Report {
+    /// The seed every property check ran with.
     pub seed: Seed,
+    /// One result per check, in registry order.
     pub results: Vec<CheckResult>,
     /// Why the run stopped before its end (an interrupt), if it did: the checks not run
     /// are errored and the report says it is incomplete.
@@ -103,12 +126,15 @@ pub struct Report {
 }
 
 impl Report {
+    /// Points earned, summed over the checks.
     pub fn score(&self) -> f64 {
         self.results.iter().map(|r| r.points).sum()
     }
+    /// Points available, summed over the checks.
     pub fn max_score(&self) -> f64 {
         self.results.iter().map(|r| r.max_points).sum()
     }
+    /// Number of checks that ended with `status`.
     pub fn count(&self, status: Status) -> usize {
         self.results.iter().filter(|r| r.status == status).count()
     }

@@ -193,6 +193,8 @@ pub fn single(check: impl Fn() -> Outcome) -> Verdict {
 
 /// A drawing of a failing case (planar configurations), given the submission under test.
 pub trait Figure {
+    /// An SVG of this case with the submission's answer drawn against the oracle's, or
+    /// `None` (the default: the case has no drawing).
     fn figure(&self, submission: &(dyn Submission + Send + Sync)) -> Option<String> {
         let _ = submission;
         None
@@ -246,9 +248,23 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 #[derive(Clone, Copy, Debug)]
 pub enum Progress<'a> {
     /// Check `index` (from 0) of `total` is starting.
-    Started { index: usize, total: usize, check: &'a Check },
-    /// Check `index` of `total` has its result.
-    Finished { index: usize, total: usize, result: &'a super::CheckResult },
+    Started {
+        /// Position of the check in the registry, from 0.
+        index: usize,
+        /// Number of checks in the run.
+        total: usize,
+        /// The check.
+        check: &'a Check,
+    },
+    /// Check `index` of `total` has its result (also a check not run after an interrupt).
+    Finished {
+        /// Position of the check in the registry, from 0.
+        index: usize,
+        /// Number of checks in the run.
+        total: usize,
+        /// Its result.
+        result: &'a super::CheckResult,
+    },
 }
 
 /// Grades a submission: every check of the registry, in order, with the points file. When
