@@ -24,7 +24,8 @@ pub mod exam;
 
 /// Bound on the condition number of task Jacobians.
 pub const KAPPA_MAX: f64 = 30.0;
-/// Smallest non-zero singular value of `J₂ P₁`, relative to `‖J₂‖_F`.
+/// Smallest non-zero singular value of `J₂ P₁`, relative to [`rank_scale`]
+/// `max(‖J₁‖_F, ‖J₂‖_F)`.
 pub const RANK_GAP: f64 = 1e-4;
 /// Margin between the closest point and any other distinct candidate.
 pub const TIE_MARGIN: f64 = 1e-3;
@@ -39,12 +40,12 @@ pub fn degrees(range: RangeInclusive<i32>) -> impl Strategy<Value = f64> + Clone
     range.prop_map(|k| (k as f64).to_radians())
 }
 
-/// A planar nR arm with link lengths in [0.3, 1.5] m.
+/// A planar nR arm with link lengths in `[0.3, 1.5]` m.
 pub fn planar_chain(n: RangeInclusive<usize>) -> impl Strategy<Value = Chain> + Clone {
     prop::collection::vec(scaled(3..=15, 0.1), n).prop_map(|l| Chain::planar(&l).expect("finite positive lengths"))
 }
 
-/// A spatial DH chain: α in {0, ±90°} or any whole degree, a and d in [0, 1] m, offsets in
+/// A spatial DH chain: α in `{0, ±90°}` or any whole degree, a and d in `[0, 1]` m, offsets in
 /// whole degrees, a revolute joint with probability 4/5.
 pub fn spatial_chain(n: RangeInclusive<usize>) -> impl Strategy<Value = Chain> + Clone {
     let alpha = prop_oneof![Just(0.0), Just(90f64.to_radians()), Just(-90f64.to_radians()), degrees(-180..=180)];
@@ -60,7 +61,7 @@ pub fn spatial_chain(n: RangeInclusive<usize>) -> impl Strategy<Value = Chain> +
     prop::collection::vec(link, n).prop_map(|l| Chain::new(l).expect("finite DH rows"))
 }
 
-/// A configuration: revolute joints in whole degrees, prismatic joints in [−0.5, 0.5] m.
+/// A configuration: revolute joints in whole degrees, prismatic joints in `[−0.5, 0.5]` m.
 pub fn configuration(chain: &Chain) -> impl Strategy<Value = Vec<f64>> + Clone {
     chain
         .links()
@@ -73,7 +74,7 @@ pub fn configuration(chain: &Chain) -> impl Strategy<Value = Vec<f64>> + Clone {
 }
 
 /// Joint values for up to `max` joints, one of each kind per joint (a revolute angle in
-/// whole degrees, a prismatic displacement in [−0.5, 0.5] m), drawn independently of the
+/// whole degrees, a prismatic displacement in `[−0.5, 0.5]` m), drawn independently of the
 /// chain: [`configuration_of`] picks the ones a chain uses.
 ///
 /// Drawing them with `prop_flat_map(|chain| configuration(&chain))` instead makes
@@ -106,7 +107,9 @@ fn truncated(v: &Col<f64>, n: usize) -> Col<f64> {
 /// A chain at a configuration, with its positional task (planar: `x, y`; spatial: `x, y, z`).
 #[derive(Clone, Debug)]
 pub struct Arm {
+    /// The DH chain (n joints).
     pub chain: Chain,
+    /// Its configuration (n entries: rad or m).
     pub q: Vec<f64>,
     /// Number of task rows taken from the linear Jacobian.
     pub task_rows: usize,
@@ -140,7 +143,7 @@ pub fn redundant_arm() -> impl Strategy<Value = Arm> {
         .prop_filter("task Jacobian with κ ≤ KAPPA_MAX", |arm| condition_number(&arm.task_jacobian()) <= KAPPA_MAX)
 }
 
-/// A vector with entries in [−2, 2] (steps of 0.1).
+/// A vector with entries in `[−2, 2]` (steps of 0.1).
 pub fn vector(n: usize) -> impl Strategy<Value = Col<f64>> {
     prop::collection::vec(scaled(-20..=20, 0.1), n).prop_map(|v| Col::from_fn(v.len(), |i| v[i]))
 }
@@ -148,13 +151,20 @@ pub fn vector(n: usize) -> impl Strategy<Value = Col<f64>> {
 /// Data for Projected Gradient: `J` (κ ≤ KAPPA_MAX), `v`, `α ∈ [0.1, 2]`, arbitrary `∇H`.
 #[derive(Clone, Debug)]
 pub struct PgCase {
+    /// The arm whose end-effector task gives `j`.
     pub arm: Arm,
+    /// `J`, the arm's task Jacobian (`m × n`, `m = task_rows`): full row rank, `κ ≤ 30`.
     pub j: Mat<f64>,
+    /// `v`, the task velocity (m entries in `[−2, 2]`).
     pub v: Col<f64>,
+    /// `α ∈ [0.1, 2]` (steps of 0.1).
     pub alpha: f64,
+    /// `∇H` (n entries in `[−2, 2]`), any vector: not a clearance gradient.
     pub grad: Col<f64>,
 }
 
+/// A [`PgCase`]: a [`redundant_arm`] with its task Jacobian, `v` and `∇H` with entries in
+/// `[−2, 2]` (steps of 0.1), `α ∈ [0.1, 2]`.
 pub fn pg_case() -> impl Strategy<Value = PgCase> {
     (redundant_arm(), vector(3), scaled(1..=20, 0.1), vector(7)).prop_map(|(arm, v, alpha, grad)| {
         let (m, n) = (arm.task_rows, arm.chain.dof());
@@ -166,17 +176,28 @@ pub fn pg_case() -> impl Strategy<Value = PgCase> {
 /// (`J₂`), with `J₂ P₁` of unambiguous rank; `v₁`, `v₂`, `u`, `s`, `w` random.
 #[derive(Clone, Debug)]
 pub struct TpCase {
+    /// The arm: its end effector is task 1.
     pub arm: Arm,
+    /// The point of task 2, on a link `1 … n−1`, at `(x, 0, 0)` (planar) or `(x, y, z)`
+    /// (spatial) in the link's frame, `x ∈ [−1, 0]` m, `y, z ∈ [−0.3, 0.3]` m.
     pub point: LinkPoint,
+    /// `J₁`, the end effector's task Jacobian (`m × n`): full row rank, `κ ≤ 30`.
     pub j1: Mat<f64>,
+    /// `J₂`, the task Jacobian of `point` (`m × n`), with `J₂ P₁` of unambiguous rank.
     pub j2: Mat<f64>,
+    /// `v₁` (m entries in `[−2, 2]`).
     pub v1: Col<f64>,
+    /// `v₂` (m entries in `[−2, 2]`).
     pub v2: Col<f64>,
-    /// Coefficients for a gradient `J₂ᵀ u + J₁ᵀ s` (the hypothesis of TP = PG).
+    /// Coefficients for a gradient `J₂ᵀ u + J₁ᵀ s` (the hypothesis of TP = PG); m entries
+    /// in `[−2, 2]`.
     pub u: Col<f64>,
+    /// The `s` of that gradient (m entries in `[−2, 2]`).
     pub s: Col<f64>,
-    /// An arbitrary vector in joint space (a gradient without the hypothesis).
+    /// An arbitrary vector in joint space (a gradient without the hypothesis); n entries
+    /// in `[−2, 2]`.
     pub w: Col<f64>,
+    /// `α ∈ [0.1, 2]` (steps of 0.1).
     pub alpha: f64,
 }
 
@@ -193,6 +214,10 @@ fn unambiguous_rank(j2: &Mat<f64>, j1: &Mat<f64>) -> bool {
     b.singular_values().expect("svd").iter().all(|&s| s <= 1e-12 * scale || s >= RANK_GAP * scale) && n > 0
 }
 
+/// A [`TpCase`]: a [`redundant_arm`], the task-2 point on a link drawn uniformly among
+/// `1 … n−1`, vectors with entries in `[−2, 2]` (steps of 0.1), `α ∈ [0.1, 2]`; kept only
+/// if every singular value of `J₂ P₁` is `≤ 1e-12 · s` or `≥ RANK_GAP · s`
+/// (`s` = [`rank_scale`]).
 pub fn tp_case() -> impl Strategy<Value = TpCase> {
     let local = (scaled(-10..=0, 0.1), scaled(-3..=3, 0.1), scaled(-3..=3, 0.1));
     (redundant_arm(), 0..60usize, local, (vector(3), vector(3), vector(3), vector(3)), vector(7), scaled(1..=20, 0.1))
@@ -212,8 +237,11 @@ pub fn tp_case() -> impl Strategy<Value = TpCase> {
 /// A chain, its configuration and an obstacle with a unique closest point (see module doc).
 #[derive(Clone, Debug)]
 pub struct ClearanceCase {
+    /// The chain (n joints): planar nR or spatial R/P.
     pub chain: Chain,
+    /// Its configuration (n entries: rad or m).
     pub q: Vec<f64>,
+    /// The obstacle (centre `C` in the base frame, radius `r`; `C_z = 0` for a planar arm).
     pub obstacle: Obstacle,
 }
 
@@ -228,8 +256,8 @@ fn tie_gap(case: &ClearanceCase) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// A planar 2R–6R arm (links in [0.3, 1.5] m) and a circle: centre in [−3, 3]² m, radius
-/// in [0.1, 1] m (steps of 0.1 m), with a unique closest point (see the module doc).
+/// A planar 2R–6R arm (links in `[0.3, 1.5]` m) and a circle: centre in `[−3, 3]²` m, radius
+/// in `[0.1, 1]` m (steps of 0.1 m), with a unique closest point (see the module doc).
 pub fn clearance_case() -> impl Strategy<Value = ClearanceCase> {
     let center = (scaled(-30..=30, 0.1), scaled(-30..=30, 0.1), Just(0.0));
     well_posed_clearance(planar_chain(2..=6), center)
@@ -237,7 +265,7 @@ pub fn clearance_case() -> impl Strategy<Value = ClearanceCase> {
 
 /// A spatial 1–6-joint chain with revolute and prismatic joints ([`spatial_chain`], so
 /// links have knees `K_i ≠ O_{i−1}` and prismatic joints change their lengths) and a sphere:
-/// centre in [−2, 2]³ m, radius in [0.1, 1] m, with a unique closest point (the graded
+/// centre in `[−2, 2]³` m, radius in `[0.1, 1]` m, with a unique closest point (the graded
 /// `clearance_spatial_*` checks; the others use the exam's planar arms). Prismatic offsets `d_i + q_i` are multiples of 0.1 m, so an axis piece has length exactly
 /// zero (a kink, filtered out as a tie) or at least 0.1 m: no kink lies within the
 /// finite-difference step.
@@ -303,8 +331,10 @@ fn rotated_inertia(r: &[[f64; 3]; 3], d: [f64; 3]) -> [[f64; 3]; 3] {
     out
 }
 
-/// A physically valid rigid body: a homogeneous box of random mass, sides and orientation
-/// with its centre of mass anywhere in [−0.3, 0.3]³ m of its frame (bounds above).
+/// A physically valid rigid body: a homogeneous box of mass `[0.5, 5]` kg (steps of 0.5),
+/// sides in `[0.05, 0.5]` m and orientation `R_z R_y R_x` of whole-degree angles, with its
+/// centre of mass anywhere in `[−0.3, 0.3]³` m of its frame (steps of 1 cm): the triangle
+/// inequality holds strictly, every principal moment `≥ 2·10⁻⁴` kg·m².
 pub fn rigid_body() -> impl Strategy<Value = RigidBody> + Clone {
     let cm = scaled(-30..=30, 0.01);
     let side = scaled(5..=50, 0.01);
@@ -321,24 +351,26 @@ pub fn rigid_body() -> impl Strategy<Value = RigidBody> + Clone {
         })
 }
 
-/// Gravity: [`VERTICAL_GRAVITY`] or any vector in [−10, 10]³ m/s² (steps of 0.1).
+/// Gravity: [`VERTICAL_GRAVITY`] or any vector in `[−10, 10]³` m/s² (steps of 0.1).
 pub fn gravity() -> impl Strategy<Value = [f64; 3]> + Clone {
     let component = scaled(-100..=100, 0.1);
     prop_oneof![Just(VERTICAL_GRAVITY), [component.clone(), component.clone(), component]]
 }
 
-/// An end-effector wrench `(f_e, μ_e)`: force in [−20, 20]³ N (steps of 0.5), moment in
-/// [−5, 5]³ N·m (steps of 0.1).
+/// An end-effector wrench `(f_e, μ_e)`: force in `[−20, 20]³` N (steps of 0.5), moment in
+/// `[−5, 5]³` N·m (steps of 0.1).
 pub fn wrench() -> impl Strategy<Value = [f64; 6]> + Clone {
     let (f, m) = (scaled(-40..=40, 0.5), scaled(-50..=50, 0.1));
     [f.clone(), f.clone(), f, m.clone(), m.clone(), m]
 }
 
 /// A random robot (1–7 joints, physically valid bodies, gravity) at a random state, with a
-/// random end-effector wrench; bounds in the section comment above.
+/// random end-effector wrench; bounds at [`robot_case`].
 #[derive(Clone, Debug)]
 pub struct RobotCase {
+    /// The robot: a [`spatial_chain`] of 1–7 joints, [`rigid_body`] links, [`gravity`].
     pub robot: Robot,
+    /// `q` as in [`configuration`] (whole degrees in `[−180°, 180°]`, or `[−0.5, 0.5]` m).
     pub q: Vec<f64>,
     /// `q̇ ∈ [−2, 2]ⁿ`.
     pub dq: Vec<f64>,
@@ -349,7 +381,7 @@ pub struct RobotCase {
 }
 
 /// What is drawn for one joint: its DH row (the distribution of [`spatial_chain`]), its
-/// body, both candidates for `q_i` (whole degrees if revolute, [−0.5, 0.5] m if prismatic,
+/// body, both candidates for `q_i` (whole degrees if revolute, `[−0.5, 0.5]` m if prismatic,
 /// as in [`configuration`]), `q̇_i` and `q̈_i`. One vector of these per robot (no flat map)
 /// lets shrinking drop joints and simplify each joint independently.
 type JointDraw = (DhLink, RigidBody, f64, f64, f64, f64);
@@ -378,6 +410,12 @@ fn assemble(joints: &[JointDraw], g: [f64; 3], wrench: [f64; 6]) -> RobotCase {
     }
 }
 
+/// A [`RobotCase`]: 1–7 joints, each a [`spatial_chain`] row (revolute with probability
+/// 4/5) with a [`rigid_body`] (mass in `[0.5, 5]` kg, centre of mass in `[−0.3, 0.3]³` m,
+/// box inertia with a strict triangle inequality); [`gravity`]; `q` as in
+/// [`configuration`], `q̇ ∈ [−2, 2]ⁿ`, `q̈ ∈ [−5, 5]ⁿ` (steps of 0.1); a [`wrench`]. Shrinks
+/// towards few joints, light small bodies with the centre of mass at the frame origin,
+/// vertical gravity and the rest state.
 pub fn robot_case() -> impl Strategy<Value = RobotCase> {
     (prop::collection::vec(joint_draw(), 1..=7), gravity(), wrench()).prop_map(|(joints, g, w)| assemble(&joints, g, w))
 }
@@ -410,10 +448,15 @@ impl SmoothTorque {
 /// (integers), `φ_i` whole degrees.
 #[derive(Clone, Debug)]
 pub struct EnergyCase {
+    /// The robot and its initial state `(q, q̇)` (its `q̈` and wrench are not used).
     pub case: RobotCase,
+    /// The effort `τ(t)`.
     pub torque: SmoothTorque,
 }
 
+/// An [`EnergyCase`]: a robot and state distributed as in [`robot_case`], and a
+/// [`SmoothTorque`] with `G = M(q₀)`, `k_i ∈ [−2, 2]`, `ω_i ∈ [1, 10]` rad/s, `φ_i` in whole
+/// degrees.
 pub fn energy_case() -> impl Strategy<Value = EnergyCase> {
     let torque = (scaled(-20..=20, 0.1), scaled(1..=10, 1.0), degrees(-180..=180));
     (prop::collection::vec((joint_draw(), torque), 1..=7), gravity(), wrench()).prop_map(|(joints, g, w)| {

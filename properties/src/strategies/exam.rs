@@ -5,9 +5,11 @@ use oracle::exam::ex2::closed_form::Ex2Parameters;
 use proptest::prelude::*;
 
 
-/// Physically valid random parameters: lengths in [0.1, 1] m, masses in [0.5, 5] kg, COMs in
-/// [−0.5, 0.5] m with `r_c1x, r_c1z, a₄, a₆ ≠ 0` (the exam's "generically non-zero"), link 1
-/// inertia `R diag(I) Rᵀ` of a box (triangle inequality strict), link 2 diagonal of a box.
+/// Physically valid random parameters: lengths in `[0.1, 1]` m, masses in `[0.5, 5]` kg,
+/// `r_c1 ∈ [−0.5, 0.5]³` m and `r_c2x ∈ [−1.1, −0.1]` m (steps of 0.1) with
+/// `r_c1x, r_c1z, a₄, a₆ ≠ 0` (the exam's "generically non-zero"; `|l₂ + r_c2x| ≥ 0.05`),
+/// link 1 inertia `R diag(I) Rᵀ` of a box with sides in `[0.05, 0.5]` m and whole-degree
+/// angles (triangle inequality strict), link 2 diagonal of such a box; `g₀ = 9.81`.
 pub fn ex2_parameters() -> impl Strategy<Value = Ex2Parameters> {
     let nonzero = || prop_oneof![scaled(1..=5, 0.1), scaled(-5..=-1, 0.1)];
     let side = || scaled(1..=10, 0.05);
@@ -46,10 +48,15 @@ pub fn ex2_parameters() -> impl Strategy<Value = Ex2Parameters> {
 /// `max|g₁| = g₀√((|a₄|+|a₅|)² + a₆²)`, `max|g₂| = g₀|a₄|`), and a random torque in the box.
 #[derive(Clone, Debug)]
 pub struct Ex4Case {
+    /// The Exercise-2 parameters ([`ex2_parameters`]).
     pub parameters: Ex2Parameters,
+    /// The Exercise-2 robot they define (`oracle::exam::ex2::robot`).
     pub robot: oracle::dynamics::Robot,
+    /// `q` (2 entries in `[−3.14, 3.14]` rad, steps of 0.01), with `‖g(q)‖ ≥ 0.1`.
     pub q: Vec<f64>,
+    /// `q̇` (2 entries): each 0 with probability 1/3, else in `[−3, 3]` rad/s (steps of 0.1).
     pub dq: Vec<f64>,
+    /// `T_i = 5 · max_q |g_i|` (N·m).
     pub bounds: Vec<f64>,
     /// A torque with `|τ_i| ≤ T_i` (fractions of the bounds in steps of 0.05).
     pub other_torque: Vec<f64>,
@@ -61,6 +68,9 @@ pub fn ex2_max_abs_gravity(p: &Ex2Parameters) -> [f64; 2] {
     [p.g0 * ((a[3].abs() + a[4].abs()).powi(2) + a[5] * a[5]).sqrt(), p.g0 * a[3].abs()]
 }
 
+/// An [`Ex4Case`]: [`ex2_parameters`], a configuration that is not an equilibrium
+/// (`‖g(q)‖ ≥ 0.1`), a velocity, the bounds and a random torque in the box (bounds at
+/// [`Ex4Case`]).
 pub fn ex4_case() -> impl Strategy<Value = Ex4Case> {
     let angle = || scaled(-314..=314, 0.01);
     let speed = || prop_oneof![1 => Just(0.0), 2 => scaled(-30..=30, 0.1)];

@@ -264,7 +264,8 @@ fn weight_scale(r: &Robot, q: &[f64]) -> Result<f64, TestCaseError> {
     Ok(r.bodies().iter().zip(&frames[1..]).map(|(b, f)| b.mass * g0 * f.apply(oracle::vec3::Vec3(b.com)).norm().max(1.0)).sum())
 }
 
-/// **`g(q)` equals the oracle's.** Tolerance `1e-8` relative to [`weight_scale`].
+/// **`g(q)` equals the oracle's.** Tolerance `1e-8` relative to the weight scale
+/// `Σ_i m_i ‖g₀‖ · max(‖p_ci‖, 1)` (`g₀` the gravity vector, `p_ci` the centres of mass at `q`).
 pub fn gravity_terms_match_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let (r, n) = (&c.robot, c.robot.dof());
     let got = vector("gravity_terms", s.gravity_terms(r, &c.q), n)?;
@@ -275,7 +276,8 @@ pub fn gravity_terms_match_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) ->
 /// **`T` and `U` equal the oracle's.** `T(q, q̇)` is unique, and the contract fixes the
 /// reference of `U = −Σ m_i gᵀ p_ci` (zero at the base origin), so a `U` from another
 /// reference, a constant offset that `g = ∂U/∂q` and the energy balance cannot see, fails.
-/// Tolerances `1e-8` relative to `max|M| ‖q̇‖₁²` (T) and to [`weight_scale`] (U).
+/// Tolerances `1e-8` relative to `max|M| ‖q̇‖₁²` (T) and to the weight scale
+/// `Σ_i m_i ‖g₀‖ · max(‖p_ci‖, 1)` (U; as in [`gravity_terms_match_oracle`]).
 pub fn energy_matches_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
     let r = &c.robot;
     let (t, u) = answer("energy", s.energy(r, &c.q, &c.dq))?;

@@ -21,7 +21,11 @@ fn vec_mat(v: &[f64]) -> Mat<f64> {
 /// A parameter set and a few states (`states[0]` is the main one).
 #[derive(Clone, Debug)]
 pub struct Ex2Case {
+    /// Physically valid parameters
+    /// ([`ex2_parameters`](crate::strategies::exam::ex2_parameters)).
     pub parameters: Ex2Parameters,
+    /// Six states `[q, q̇, q̈]` of 2 entries each; the theorems also read `states[0][1]` as
+    /// the tip force `(F_y, F_z)` and `|states[0][0][0]|` as the time `t` of `τ_d(t)`.
     pub states: Vec<[[f64; 2]; 3]>,
 }
 

@@ -1,9 +1,8 @@
 //! The exam's results as theorems. Each function checks one claim on one generated case
-//! for any implementation of the contract, and returns a [`TestCaseError`] whose message
-//! says what failed; the strategies in [`crate::strategies`] generate only cases that
-//! satisfy the hypotheses.
-//!
-//! [`TestCaseError`]: proptest::test_runner::TestCaseError
+//! for any implementation of the contract and returns an [`Outcome`]: a [`CaseError`]
+//! says what failed (it converts to and from proptest's `TestCaseError`, so theorems run
+//! inside `proptest!` with `?`); the strategies in [`crate::strategies`] generate only
+//! cases that satisfy the hypotheses.
 
 pub mod clearance;
 pub mod dynamics;
