@@ -8,10 +8,12 @@ use oracle::dynamics::Robot;
 use serde_json::{json, Value};
 use std::io::{BufRead, Read};
 
+/// A matrix as a JSON array of rows.
 pub fn mat(m: faer::MatRef<'_, f64>) -> Value {
     Value::Array((0..m.nrows()).map(|i| Value::Array((0..m.ncols()).map(|j| json!(m[(i, j)])).collect())).collect())
 }
 
+/// A vector as a flat JSON array of numbers.
 pub fn col(c: &Col<f64>) -> Value {
     Value::Array(c.iter().map(|x| json!(x)).collect())
 }
@@ -28,10 +30,12 @@ pub fn robot(r: &Robot) -> Value {
     json!({"gravity": r.gravity(), "links": links, "lenient": true})
 }
 
+/// A chain as a list of DH rows `{"type": "R" | "P", "alpha", "a", "d", "theta"}`.
 pub fn chain(c: &Chain) -> Value {
     serde_json::to_value(c).expect("a chain serialises")
 }
 
+/// An obstacle as `{"center": [x, y, z], "radius": r}`.
 pub fn obstacle(o: &Obstacle) -> Value {
     json!({"center": o.center.0, "radius": o.radius})
 }
@@ -40,11 +44,14 @@ pub fn obstacle(o: &Obstacle) -> Value {
 /// `None` where any size will do.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Shape {
+    /// The number of rows, if fixed.
     pub rows: Option<usize>,
+    /// The number of columns, if fixed.
     pub cols: Option<usize>,
 }
 
 impl Shape {
+    /// A `rows × cols` matrix.
     pub fn new(rows: usize, cols: usize) -> Shape {
         Shape { rows: Some(rows), cols: Some(cols) }
     }
@@ -111,6 +118,7 @@ pub fn read_mat_as(v: &Value, shape: Shape) -> Result<Mat<f64>, String> {
     Ok(Mat::from_fn(data.len(), ncols, |i, j| data[i][j]))
 }
 
+/// Reads a flat array of numbers (possibly empty); `Err` names what came instead.
 pub fn read_vec(v: &Value) -> Result<Vec<f64>, String> {
     let entries = match v.as_array() {
         Some(entries) if entries.is_empty() || !entries.iter().all(Value::is_array) => entries,
@@ -119,20 +127,25 @@ pub fn read_vec(v: &Value) -> Result<Vec<f64>, String> {
     entries.iter().map(|x| x.as_f64().ok_or_else(|| format!("expected a number, got {x}"))).collect()
 }
 
+/// Reads a flat array of numbers as a column ([`read_vec`]).
 pub fn read_col(v: &Value) -> Result<Col<f64>, String> {
     let x = read_vec(v)?;
     Ok(Col::from_fn(x.len(), |i| x[i]))
 }
 
+/// Reads and validates a robot in the `eval` schema (`oracle::spec::RobotSpec`); `Err`
+/// is the oracle's message.
 pub fn read_robot(v: &Value) -> Result<Robot, String> {
     let spec = oracle::spec::RobotSpec::from_json("robot", v.clone()).map_err(|e| e.to_string())?;
     spec.robot().map(|(r, _)| r).map_err(|e| e.to_string())
 }
 
+/// Reads a chain, a list of DH rows as [`chain`] writes them.
 pub fn read_chain(v: &Value) -> Result<Chain, String> {
     serde_json::from_value(v.clone()).map_err(|e| format!("chain: {e}"))
 }
 
+/// Reads `{"center": [x, y, z], "radius": r}` as a valid obstacle (finite, `r ≥ 0`).
 pub fn read_obstacle(v: &Value) -> Result<Obstacle, String> {
     let c = read_vec(&v["center"])?;
     if c.len() != 3 {

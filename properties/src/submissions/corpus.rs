@@ -14,9 +14,13 @@ use oracle::dynamics::Robot;
 /// One mistake, in one contract.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mutant {
+    /// A mistake in [`Redundancy`]; the other contracts are the oracle's.
     Redundancy(RedundancyMutant),
+    /// A mistake in [`Ex2Model`]; the other contracts are the oracle's.
     Ex2(Ex2Mutant),
+    /// A mistake in [`EnergyDecrease`]; the other contracts are the oracle's.
     Energy(EnergyMutant),
+    /// A mistake in [`Dynamics`]; the other contracts are the oracle's.
     Dynamics(DynamicsMutant),
 }
 

@@ -4,6 +4,7 @@ use super::Oracle;
 use crate::contract::{Answer, EnergyDecrease};
 use oracle::dynamics::{self, Robot};
 
+/// A mistake in the torques of Exercise 4; what it does not concern is the oracle's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EnergyMutant {
     /// `τ = g` at rest (holds the weight instead of letting it work: `Ë = 0`).
@@ -17,6 +18,7 @@ pub enum EnergyMutant {
 }
 
 impl EnergyMutant {
+    /// Every energy mutant, in corpus order.
     pub const ALL: [EnergyMutant; 4] = [EnergyMutant::FullGravity, EnergyMutant::NegativeHalfGravity, EnergyMutant::FlippedBangBang, EnergyMutant::UnitBangBang];
 }
 

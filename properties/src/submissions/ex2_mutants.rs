@@ -7,6 +7,7 @@ use faer::Mat;
 use oracle::exam::ex2::{closed_form as cf, official};
 use std::f64::consts::PI;
 
+/// A mistake in the Exercise-2 model; what it does not concern is the oracle's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Ex2Mutant {
     /// The text's `g₁` (`a₄g₀ cos q₁ sin q₂`).
@@ -34,6 +35,7 @@ pub enum Ex2Mutant {
 }
 
 impl Ex2Mutant {
+    /// Every Exercise-2 mutant, in corpus order.
     pub const ALL: [Ex2Mutant; 11] = [
         Ex2Mutant::GravityTextTypo,
         Ex2Mutant::RegressorTextTypo,

@@ -42,6 +42,7 @@ pub enum RedundancyMutant {
 }
 
 impl RedundancyMutant {
+    /// Every redundancy mutant, in corpus order.
     pub const ALL: [RedundancyMutant; 11] = [
         RedundancyMutant::JacobianAxisOffByOne,
         RedundancyMutant::PinvByTranspose,
@@ -222,6 +223,7 @@ pub enum DynamicsMutant {
 }
 
 impl DynamicsMutant {
+    /// Every dynamics mutant, in corpus order.
     pub const ALL: [DynamicsMutant; 10] = [
         DynamicsMutant::CoriolisSignFlipped,
         DynamicsMutant::ComOffsetDropped,
