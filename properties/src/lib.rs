@@ -6,6 +6,8 @@
 //!
 //! Data flows one way: fixtures → oracle → theorems → checks.
 
+#![deny(missing_docs)]
+
 pub mod compare;
 pub mod config;
 pub mod contract;
