@@ -131,7 +131,8 @@ const EXAM_FILES: &[(&str, &str)] = &[
 /// fixture's references, such as `robot = "puma560.toml"`, are relative to its folder).
 #[derive(Clone, Copy, Debug)]
 pub enum Source<'a> {
-    /// The exam's fixtures ([`EXAM_FILES`]), named `fixtures/<file>` in messages.
+    /// The exam's fixtures, compiled in (`ex1.toml` … `ex4.toml`, `puma560.toml`), named
+    /// `fixtures/<file>` in messages.
     Exam,
     /// Files of this folder.
     Folder(&'a Path),
