@@ -128,7 +128,10 @@ fn the_time_budget_follows_the_case_scale() {
         claim: "each case takes 20 ms",
         kind: Kind::SelfConsistency,
         default_points: 1.0,
-        run: |_, settings| properties::grade::run::property(settings, 10, 0..10u8, |_| Ok(std::thread::sleep(std::time::Duration::from_millis(20))), |_| true, |_| None),
+        run: |_, settings| properties::grade::run::property(settings, 10, 0..10u8, |_| {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+            Ok(())
+        }, |_| true, |_| None),
     };
     let sub: Shared = Arc::new(Oracle);
     let base = Settings { time_budget: std::time::Duration::from_millis(300), ..Settings::default() };

@@ -16,15 +16,18 @@ fn corpus_settings() -> Settings {
     Settings { seed: Seed::number(DEFAULT_SEED), case_scale: 1.0, ..Settings::default() }
 }
 
+/// A mutant's verdict on each check, by check name.
+type Verdicts = Vec<(&'static str, Verdict)>;
+
 /// Every check's verdict for every mutant of the corpus (graded once, on two workers, and
 /// shared by the tests below).
-fn graded_corpus() -> &'static [(Mutant, Vec<(&'static str, Verdict)>)] {
-    static GRADED: OnceLock<Vec<(Mutant, Vec<(&'static str, Verdict)>)>> = OnceLock::new();
+fn graded_corpus() -> &'static [(Mutant, Verdicts)] {
+    static GRADED: OnceLock<Vec<(Mutant, Verdicts)>> = OnceLock::new();
     GRADED.get_or_init(|| {
         oracle::init();
         let corpus = Mutant::all();
         let settings = corpus_settings();
-        let mut graded: Vec<(usize, Mutant, Vec<(&'static str, Verdict)>)> = std::thread::scope(|scope| {
+        let mut graded: Vec<(usize, Mutant, Verdicts)> = std::thread::scope(|scope| {
             let workers: Vec<_> = (0..2)
                 .map(|w| {
                     let (corpus, settings) = (&corpus, &settings);
@@ -81,7 +84,7 @@ fn every_mutant_is_caught_by_some_check() {
 fn no_mutant_is_graded_outside_the_hypotheses() {
     let errored: Vec<String> = graded_corpus()
         .iter()
-        .flat_map(|(m, verdicts)| verdicts.iter().filter_map(move |(name, v)| matches!(v, Verdict::Errored { .. }).then(|| format!("{m:?} / {name}: {v:?}"))))
+        .flat_map(|(m, verdicts)| verdicts.iter().filter(|(_, v)| matches!(v, Verdict::Errored { .. })).map(move |(name, v)| format!("{m:?} / {name}: {v:?}")))
         .collect();
     assert!(errored.is_empty(), "checks that errored for the corpus (a case outside the hypotheses, or no answer):\n{}", errored.join("\n"));
 }

@@ -20,8 +20,12 @@ pub struct Unselected;
 /// selected traits only.
 pub struct Selection<T, R, D, X, E> {
     submission: T,
-    selected: PhantomData<fn() -> (R, D, X, E)>,
+    selected: PhantomData<Markers<R, D, X, E>>,
 }
+
+/// The four markers, held without owning a value of them (so `Selection` is `Send + Sync`
+/// whatever they are).
+type Markers<R, D, X, E> = fn() -> (R, D, X, E);
 
 impl<T, R, D, X, E> Selection<T, R, D, X, E> {
     /// Wraps `submission`; the type parameters `R, D, X, E` say which traits forward to it.
