@@ -3,12 +3,14 @@
 //! ```text
 //! midterm                          # the main job: grade the bundled typical-student submission
 //! midterm grade [--submission NAME | --cmd CMD] [--results results.json] [--seed N | --seed-from ID]
+//! midterm grade-class DIR --out OUT [--jobs N] [--force]   # a folder of hand-ins → a gradebook
 //! midterm exam ex1|ex2|ex3|ex4 [--fixture F] [--json] [--variant N] [--svg FILE]
 //! midterm serve                    # the oracle over the process protocol (JSON-RPC 2.0 lines)
 //! midterm eval < input.json        # M, c, g, τ, J, S, Ṁ of a robot at states (oracle::eval)
 //! ```
 
 use clap::{Parser, Subcommand};
+mod class;
 mod exam;
 mod grade;
 
@@ -28,6 +30,9 @@ struct Cli {
 enum Command {
     /// Grade a bundled submission or a child process with every check and print the report.
     Grade(grade::GradeArgs),
+    /// Grade a folder of hand-ins (Rust crates, Python programs, any program with a
+    /// submission.toml), each in its own process, into per-student results and a gradebook.
+    GradeClass(class::ClassArgs),
     /// Solve an exercise of the exam from its fixture (or another fixture of the same schema).
     Exam {
         exercise: Exercise,
@@ -64,6 +69,7 @@ fn run(cli: Cli) -> Result<String, String> {
             Ok(String::new())
         }
         Some(Command::Grade(args)) => grade::grade(args),
+        Some(Command::GradeClass(args)) => class::grade_class(args),
         Some(Command::Exam { exercise, fixture, json, variant, svg }) => exam::command(exercise, fixture, json, variant, svg),
     }
 }

@@ -206,7 +206,17 @@ impl Report {
                     "output_format": "text",
                     "tags": [r.status.as_str(), r.topic],
                     "visibility": r.visibility.as_str(),
-                    "extra_data": { "status": r.status.as_str(), "kind": format!("{:?}", r.kind), "seconds": r.duration.as_secs_f64() },
+                    // The parts of the explanation, for pages built from this file (a feedback page).
+                    "extra_data": {
+                        "status": r.status.as_str(),
+                        "kind": format!("{:?}", r.kind),
+                        "seconds": r.duration.as_secs_f64(),
+                        "topic": r.topic,
+                        "claim": r.claim,
+                        "message": r.message,
+                        "counterexample": r.counterexample,
+                        "has_figure": r.figure.is_some(),
+                    },
                 })
             })
             .collect();

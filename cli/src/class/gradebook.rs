@@ -1,0 +1,149 @@
+//! The class's outputs, from each student's `results.json` (Gradescope's format, as
+//! `midterm grade --results` writes it):
+//! - `grades.csv`: student, language, outcome, total, maximum, then the points of each
+//!   check (columns in the registry's order);
+//! - `summary.json`: the pass rate per check, the most common failure reasons grouped by
+//!   message kind, the score distribution (ten bins of the percentage), and the timings.
+
+use super::Record;
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// A `results.json` as written by `midterm grade`.
+pub fn read_results(path: &Path) -> Result<Value, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let value: Value = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    if !value["tests"].is_array() {
+        return Err(format!("{}: no tests", path.display()));
+    }
+    Ok(value)
+}
+
+/// `check name → (status, score, first line of the message)` of one student.
+fn tests_of(results: &Value) -> BTreeMap<String, (String, f64, String)> {
+    let mut tests = BTreeMap::new();
+    for t in results["tests"].as_array().into_iter().flatten() {
+        let output = t["output"].as_str().unwrap_or_default();
+        // The first line states the kind (FAILED: …); the message starts after the claim.
+        let message = output.lines().find(|l| !l.is_empty() && !l.starts_with("FAILED") && !l.starts_with("ERRORED") && !l.starts_with("NOT IMPLEMENTED") && !l.starts_with("check `") && !l.starts_with("claim:")).unwrap_or_default();
+        tests.insert(
+            t["name"].as_str().unwrap_or_default().to_string(),
+            (t["extra_data"]["status"].as_str().unwrap_or("failed").to_string(), t["score"].as_f64().unwrap_or(0.0), message.to_string()),
+        );
+    }
+    tests
+}
+
+/// A message with its numbers replaced by `#`: messages of one kind, at other inputs,
+/// group together.
+fn message_kind(message: &str) -> String {
+    let mut kind = String::with_capacity(message.len());
+    let mut in_number = false;
+    for c in message.chars() {
+        let digit = c.is_ascii_digit() || (in_number && (c == '.' || c == 'e' || c == '-'));
+        if digit && !in_number {
+            kind.push('#');
+        }
+        if !digit {
+            kind.push(c);
+        }
+        in_number = digit;
+    }
+    kind.chars().take(160).collect()
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// Writes `grades.csv` and `summary.json` into `out`.
+pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), String> {
+    let checks: Vec<&'static str> = properties::grade::registry().iter().map(|c| c.name).collect();
+    let students: Vec<(&Record, BTreeMap<String, (String, f64, String)>)> =
+        records.iter().map(|r| read_results(&out.join(&r.id).join("results.json")).map(|v| (r, tests_of(&v)))).collect::<Result<_, _>>()?;
+
+    let mut csv = format!("student,language,outcome,total,max,{}\n", checks.join(","));
+    for (r, tests) in &students {
+        let points: Vec<String> = checks.iter().map(|c| tests.get(*c).map_or(String::new(), |t| format!("{}", t.1))).collect();
+        csv.push_str(&format!("{},{},{},{},{},{}\n", csv_field(&r.id), csv_field(&r.language), csv_field(&r.outcome), r.score, r.max_score, points.join(",")));
+    }
+    std::fs::write(out.join("grades.csv"), csv).map_err(|e| format!("cannot write grades.csv: {e}"))?;
+
+    let n = students.len().max(1) as f64;
+    let per_check: Vec<Value> = checks
+        .iter()
+        .map(|c| {
+            let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+            for (_, tests) in &students {
+                *counts.entry(tests.get(*c).map_or("missing".into(), |t| t.0.clone())).or_default() += 1;
+            }
+            let passed = counts.get("passed").copied().unwrap_or(0);
+            json!({ "check": c, "pass_rate": passed as f64 / n, "counts": counts })
+        })
+        .collect();
+    let mut reasons: BTreeMap<(String, String), (usize, Vec<String>)> = BTreeMap::new();
+    for (_, tests) in &students {
+        for (check, (status, _, message)) in tests {
+            if status != "passed" {
+                let entry = reasons.entry((status.clone(), message_kind(message))).or_default();
+                entry.0 += 1;
+                if !entry.1.contains(check) {
+                    entry.1.push(check.clone());
+                }
+            }
+        }
+    }
+    let mut reasons: Vec<((String, String), (usize, Vec<String>))> = reasons.into_iter().collect();
+    reasons.sort_by(|a, b| b.1 .0.cmp(&a.1 .0).then_with(|| a.0.cmp(&b.0)));
+    let reasons: Vec<Value> = reasons.iter().take(20).map(|((status, kind), (count, checks))| json!({ "status": status, "message": kind, "count": count, "checks": checks })).collect();
+    let mut bins = [0usize; 10];
+    for r in records {
+        let percent = if r.max_score > 0.0 { 100.0 * r.score / r.max_score } else { 0.0 };
+        bins[((percent / 10.0) as usize).min(9)] += 1;
+    }
+    let distribution: Vec<Value> = bins.iter().enumerate().map(|(i, count)| json!({ "from_percent": 10 * i, "to_percent": 10 * (i + 1), "students": count })).collect();
+    let mut scores: Vec<f64> = records.iter().map(|r| r.score).collect();
+    scores.sort_by(f64::total_cmp);
+    let summary = json!({
+        "students": records.len(),
+        "wall_seconds": wall_seconds,
+        "score": {
+            "max": records.first().map_or(0.0, |r| r.max_score),
+            "mean": scores.iter().sum::<f64>() / n,
+            "median": scores.get(scores.len() / 2).copied().unwrap_or(0.0),
+        },
+        "distribution": distribution,
+        "checks": per_check,
+        "failure_reasons": reasons,
+        "records": records,
+    });
+    std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&summary).expect("JSON serialises")).map_err(|e| format!("cannot write summary.json: {e}"))
+}
+
+/// The run as a table: one line per student and the total wall time.
+pub fn table(records: &[Record], wall_seconds: f64, jobs: usize) -> String {
+    let width = records.iter().map(|r| r.id.len()).max().unwrap_or(7).max(7);
+    let mut s = format!("{:<width$}  {:<10} {:<12} {:>13} {:>9} {:>9}\n", "student", "language", "outcome", "score", "build", "grading");
+    for r in records {
+        let build = r.build_seconds.map_or("-".to_string(), |b| format!("{b:.1} s"));
+        s.push_str(&format!("{:<width$}  {:<10} {:<12} {:>6.1} / {:<5.1} {:>9} {:>7.1} s\n", r.id, r.language, r.outcome, r.score, r.max_score, build, r.grade_seconds));
+    }
+    s.push_str(&format!("{} hand-ins graded in {wall_seconds:.1} s of wall time with {jobs} jobs\n", records.len()));
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_that_differ_only_in_numbers_are_one_kind() {
+        assert_eq!(message_kind("entry (1, 0) is 0.5, expected -0.25e-3"), message_kind("entry (2, 1) is 7, expected 3.0"));
+        assert_ne!(message_kind("J q̇_PG ≠ v"), message_kind("not implemented"));
+    }
+}

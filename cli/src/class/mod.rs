@@ -1,0 +1,280 @@
+//! `midterm grade-class DIR --out OUT`: every hand-in of a folder graded in its own
+//! process, in parallel, into one folder of results and a gradebook.
+//!
+//! Each hand-in ([`handin`]) is graded by `midterm grade --cmd …` run as a child process,
+//! with the seed of its student id (`--seed-from`), its own wall-clock budget, and its
+//! report, `results.json` and figures written into `OUT/<id>/`. A Rust hand-in is first
+//! built into a runner that serves it over the protocol ([`rust`]); one that does not
+//! compile gets 0, with the compiler's first errors as the message of every check. A
+//! re-run skips a hand-in whose files, harness version and seed are unchanged (its
+//! `record.json` says so) unless `--force`; an interrupted run resumes where it stopped.
+//! [`gradebook`] then writes `grades.csv` and `summary.json` for the class.
+
+pub mod gradebook;
+pub mod handin;
+pub mod rust;
+
+use clap::Args;
+use handin::{Handin, Kind};
+use properties::config::Seed;
+use properties::grade::{CheckResult, Points, Report, Verdict};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// The options of `midterm grade-class`.
+#[derive(Args)]
+pub struct ClassArgs {
+    /// The class folder: one entry per student (a Rust crate, a `.py` file or a folder with
+    /// `main.py`, or a folder with a `submission.toml` manifest).
+    dir: PathBuf,
+    /// The output folder.
+    #[arg(long)]
+    out: PathBuf,
+    /// Hand-ins graded at once (default: the number of cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Grade every hand-in again, even those whose files, harness and seed are unchanged.
+    #[arg(long)]
+    force: bool,
+    #[command(flatten)]
+    grading: GradingOptions,
+}
+
+/// How each hand-in is graded (shared by `grade-class` and the platform bundles).
+#[derive(Args, Clone, Debug)]
+pub struct GradingOptions {
+    /// Per-request timeout of each hand-in's process, in seconds.
+    #[arg(long, default_value_t = 10.0)]
+    pub timeout: f64,
+    /// Wall-clock budget of one hand-in's grading, in seconds (its build not included).
+    #[arg(long, default_value_t = 900.0)]
+    pub handin_budget: f64,
+    /// Points file (default: MIDTERM_POINTS or fixtures/points.toml).
+    #[arg(long)]
+    pub points: Option<PathBuf>,
+    /// The target folder shared by the Rust hand-ins' runners (default: OUT/.build/target).
+    #[arg(long)]
+    pub target_dir: Option<PathBuf>,
+    /// The cargo profile of the runners.
+    #[arg(long, default_value = "release")]
+    pub cargo_profile: String,
+}
+
+/// What happened to one hand-in, as `OUT/<id>/record.json` keeps it.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Record {
+    pub id: String,
+    /// `rust`, `python`, or the manifest's language.
+    pub language: String,
+    /// `graded`, `errored` (every check errored: the program never answered), `build
+    /// failed`, `timed out` (the hand-in budget ran out), or `cached` (in the run's table
+    /// only).
+    pub outcome: String,
+    pub score: f64,
+    pub max_score: f64,
+    /// The seed of the student's cases.
+    pub seed: u64,
+    pub build_seconds: Option<f64>,
+    pub grade_seconds: f64,
+    /// The hand-in's files, the harness version and the seed: a re-run with the same key
+    /// reuses the results.
+    pub key: String,
+}
+
+/// The harness version a result depends on.
+const HARNESS_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// The harness's workspace, where the CLI was built from (its `properties/` and `oracle/`
+/// are what Rust hand-ins are built against).
+fn harness_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path)).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// The record of a previous run with this key, if its results are there.
+fn cached(dir: &Path, key: &str) -> Option<Record> {
+    let record: Record = serde_json::from_str(&std::fs::read_to_string(dir.join("record.json")).ok()?).ok()?;
+    (record.key == key && dir.join("results.json").is_file()).then_some(record)
+}
+
+/// Grades hand-ins, each into its own folder.
+pub struct Grader {
+    options: GradingOptions,
+    points: Points,
+    toolchain: rust::Toolchain,
+    /// Builds run one at a time: they share the target folder, and each build's time is
+    /// then its own.
+    building: Mutex<()>,
+}
+
+impl Grader {
+    /// A grader whose Rust runners are written under `build` (and built into
+    /// `options.target_dir`, else `build/target`); every path is made absolute, since each
+    /// grading runs in its hand-in's folder.
+    pub fn new(mut options: GradingOptions, build: &Path) -> Result<Self, String> {
+        let absolute = |p: &Path| std::path::absolute(p).map_err(|e| format!("{}: {e}", p.display()));
+        if let Some(points) = &options.points {
+            options.points = Some(absolute(points)?);
+        }
+        let build = absolute(build)?;
+        let points = match &options.points {
+            Some(p) => Points::read(p)?,
+            None => Points::default_file()?,
+        };
+        let target = match &options.target_dir {
+            Some(t) => absolute(t)?,
+            None => build.join("target"),
+        };
+        let toolchain = rust::Toolchain { harness: harness_root(), runners: build.join("runners"), target, profile: options.cargo_profile.clone() };
+        Ok(Grader { options, points, toolchain, building: Mutex::new(()) })
+    }
+
+    /// Grades `handin` into `dir` (`results.json`, `report.txt`, `figures/`, `record.json`),
+    /// or reuses the results there if its key is unchanged and not `force`.
+    pub fn grade(&self, handin: &Handin, dir: &Path, force: bool) -> Result<Record, String> {
+        std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        let seed = Seed::from_id(&handin.id)?;
+        let key = format!("{}-{HARNESS_VERSION}-{}", handin::content_key(&handin.entry)?, seed.value);
+        if !force {
+            if let Some(record) = cached(&dir, &key) {
+                return Ok(Record { outcome: "cached".into(), ..record });
+            }
+        }
+        let (language, built) = match &handin.kind {
+            Kind::Program { command, language } => (language.clone(), Ok((command.clone(), None))),
+            Kind::Rust { package, library, submission, contracts } => {
+                let _one_at_a_time = self.building.lock().unwrap_or_else(|p| p.into_inner());
+                let built = self.toolchain.build(&handin.id, &handin.folder, package, library, submission, contracts);
+                ("rust".to_string(), built.map(|b| (b.command, Some(b.seconds))).map_err(|f| (f.errors, f.seconds)))
+            }
+        };
+        let (outcome, results, build_seconds, grade_seconds) = match built {
+            Err((errors, seconds)) => {
+                let report = self.everything_errored(&seed, &format!("the hand-in does not compile; the compiler's first errors:\n{errors}"));
+                ("build failed", report.to_gradescope(), Some(seconds), 0.0)
+            }
+            Ok((command, build_seconds)) => {
+                let start = Instant::now();
+                let (outcome, results) = self.run(handin, &command, &seed, dir)?;
+                (outcome, results, build_seconds, start.elapsed().as_secs_f64())
+            }
+        };
+        write_atomically(&dir.join("results.json"), &serde_json::to_string_pretty(&results).expect("JSON serialises"))?;
+        let record = Record {
+            id: handin.id.clone(),
+            language,
+            outcome: outcome.into(),
+            score: results["score"].as_f64().unwrap_or(0.0),
+            max_score: results["extra_data"]["max_score"].as_f64().unwrap_or(0.0),
+            seed: seed.value,
+            build_seconds,
+            grade_seconds,
+            key,
+        };
+        write_atomically(&dir.join("record.json"), &serde_json::to_string_pretty(&record).expect("a record serialises"))?;
+        Ok(record)
+    }
+
+    /// A report in which every check errored with `why` (a hand-in that could not run).
+    fn everything_errored(&self, seed: &Seed, why: &str) -> Report {
+        let results = properties::grade::registry()
+            .iter()
+            .map(|check| CheckResult::new(check, Verdict::Errored { message: why.to_string(), calls: Vec::new() }, Duration::ZERO, &self.points))
+            .collect();
+        Report { seed: seed.clone(), results, incomplete: None }
+    }
+
+    /// `midterm grade --cmd COMMAND` in the hand-in's folder, within the hand-in budget:
+    /// its outcome and the `results.json` it wrote.
+    fn run(&self, handin: &Handin, command: &str, seed: &Seed, dir: &Path) -> Result<(&'static str, serde_json::Value), String> {
+        let results = dir.join("grade-results.json");
+        let _ = std::fs::remove_file(&results);
+        let report_txt = std::fs::File::create(dir.join("report.txt")).map_err(|e| format!("cannot write {}: {e}", dir.join("report.txt").display()))?;
+        let mut child = std::process::Command::new(std::env::current_exe().map_err(|e| format!("cannot find midterm itself: {e}"))?);
+        child.args(["grade", "--cmd", command, "--seed-from", &handin.id, "--timeout", &self.options.timeout.to_string()]).arg("--results").arg(&results).arg("--figures").arg(dir.join("figures"));
+        if let Some(points) = &self.options.points {
+            child.arg("--points").arg(points);
+        }
+        let mut child = child.current_dir(&handin.folder).stdin(std::process::Stdio::null()).stdout(report_txt).stderr(std::process::Stdio::null()).spawn().map_err(|e| format!("cannot start the grading of {}: {e}", handin.id))?;
+        let deadline = Instant::now() + Duration::from_secs_f64(self.options.handin_budget);
+        let mut outcome = "graded";
+        loop {
+            match child.try_wait() {
+                Ok(Some(_)) => break,
+                Ok(None) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(50)),
+                Ok(None) => {
+                    // SIGTERM first: `grade` writes the report of the checks done so far.
+                    outcome = "timed out";
+                    #[cfg(unix)]
+                    if let Ok(pid) = i32::try_from(child.id()) {
+                        // SAFETY: kill(2) on our own child's pid; no memory is touched.
+                        unsafe {
+                            libc::kill(pid, libc::SIGTERM);
+                        }
+                    }
+                    let grace = Instant::now() + Duration::from_secs(10);
+                    while child.try_wait().ok().flatten().is_none() && Instant::now() < grace {
+                        std::thread::sleep(Duration::from_millis(50));
+                    }
+                    let _ = child.kill();
+                    let _ = child.wait();
+                    break;
+                }
+                Err(e) => return Err(format!("grading {}: {e}", handin.id)),
+            }
+        }
+        match gradebook::read_results(&results) {
+            Ok(json) => {
+                let _ = std::fs::remove_file(&results);
+                // A program that could not answer at all (it cannot start, crashes, hangs
+                // from the first request) is told apart from one graded wrong.
+                let tests = json["tests"].as_array().map(Vec::as_slice).unwrap_or_default();
+                if outcome == "graded" && !tests.is_empty() && tests.iter().all(|t| t["extra_data"]["status"] == "errored") {
+                    outcome = "errored";
+                }
+                Ok((outcome, json))
+            }
+            Err(why) => Ok((outcome, self.everything_errored(seed, &format!("the grading of this hand-in ended without a report ({why}); see report.txt")).to_gradescope())),
+        }
+    }
+}
+
+/// `midterm grade-class`: grades the class, writes the gradebook, and returns the table.
+pub fn grade_class(args: ClassArgs) -> Result<String, String> {
+    let start = Instant::now();
+    let out = std::path::absolute(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    let handins = handin::discover(&args.dir)?;
+    if handins.is_empty() {
+        return Err(format!("the class folder {} has no hand-in", args.dir.display()));
+    }
+    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let grader = Grader::new(args.grading.clone(), &out.join(".build"))?;
+    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
+    let next = AtomicUsize::new(0);
+    let records: Mutex<Vec<Result<Record, String>>> = Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.min(handins.len()) {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                let Some(handin) = handins.get(i) else { break };
+                let record = grader.grade(handin, &out.join(&handin.id), args.force).map_err(|e| format!("{}: {e}", handin.id));
+                if let Ok(r) = &record {
+                    eprintln!("[{}/{}] {} {} {:.1} / {:.1}", i + 1, handins.len(), r.id, r.outcome, r.score, r.max_score);
+                }
+                records.lock().unwrap_or_else(|p| p.into_inner()).push(record);
+            });
+        }
+    });
+    let mut records: Vec<Record> = records.into_inner().unwrap_or_else(|p| p.into_inner()).into_iter().collect::<Result<_, _>>()?;
+    records.sort_by(|a, b| a.id.cmp(&b.id));
+    let wall = start.elapsed().as_secs_f64();
+    gradebook::write(&out, &records, wall)?;
+    Ok(gradebook::table(&records, wall, jobs))
+}

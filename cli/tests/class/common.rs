@@ -1,0 +1,101 @@
+//! Hand-ins for the class tests, written into a temporary class folder: the Python example,
+//! the example crate (as a student would hand it in, depending on `midterm-harness = "0.1"`),
+//! a crate that does not compile, the oracle served by `midterm serve`, a program that hangs
+//! and one that exits at once.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The `midterm` binary under test.
+pub fn midterm() -> &'static str {
+    env!("CARGO_BIN_EXE_midterm")
+}
+
+/// The workspace root.
+pub fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// A fresh, empty folder for one test.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("midterm-class-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The Python example as `DIR/<id>.py` (18 of 76 points at the defaults).
+pub fn python(class: &Path, id: &str) {
+    std::fs::copy(workspace().join("example-submission/python/student.py"), class.join(format!("{id}.py"))).unwrap();
+}
+
+/// A folder with a manifest running `command`.
+pub fn manifest(class: &Path, id: &str, command: &str, language: Option<&str>) {
+    let dir = class.join(id);
+    std::fs::create_dir_all(&dir).unwrap();
+    let language = language.map_or(String::new(), |l| format!("language = {l:?}\n"));
+    std::fs::write(dir.join("submission.toml"), format!("command = {command:?}\n{language}")).unwrap();
+}
+
+/// The oracle, served by `midterm serve` (full marks).
+pub fn oracle(class: &Path, id: &str) {
+    manifest(class, id, &format!("{} serve", midterm()), Some("rust (oracle)"));
+}
+
+/// A program that never answers.
+pub fn hanging(class: &Path, id: &str) {
+    manifest(class, id, "sleep 1000", None);
+}
+
+/// A program that exits at once with status 3.
+pub fn crashing(class: &Path, id: &str) {
+    manifest(class, id, "exit 3", None);
+}
+
+/// The example crate as a hand-in (`grade!(…, only: [Redundancy, EnergyDecrease])`),
+/// depending on the published harness name and version; `edit` changes its `src/lib.rs`.
+pub fn rust_crate(class: &Path, id: &str, edit: impl Fn(String) -> String) {
+    let dir = class.join(id);
+    std::fs::create_dir_all(dir.join("src")).unwrap();
+    std::fs::create_dir_all(dir.join("tests")).unwrap();
+    let example = workspace().join("example-submission");
+    std::fs::write(
+        dir.join("Cargo.toml"),
+        "[package]\nname = \"example-submission\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\n[dependencies]\nmidterm-harness = \"0.1\"\n",
+    )
+    .unwrap();
+    let lib = std::fs::read_to_string(example.join("src/lib.rs")).unwrap();
+    std::fs::write(dir.join("src/lib.rs"), edit(lib)).unwrap();
+    std::fs::copy(example.join("tests/grade.rs"), dir.join("tests/grade.rs")).unwrap();
+}
+
+/// The example crate with a syntax error.
+pub fn broken_crate(class: &Path, id: &str) {
+    rust_crate(class, id, |lib| lib.replacen("pub struct MySolution;", "pub struct MySolution", 1));
+}
+
+/// Where the tests build Rust hand-ins: the workspace's target folder in the release
+/// profile (`cargo test` holds only the lock of `target/debug`; `.ci/class` runs after the
+/// release build, so the dependencies are built), or `MIDTERM_CLASS_TARGET_DIR`.
+pub fn rust_build_args() -> Vec<String> {
+    let target = std::env::var("MIDTERM_CLASS_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| workspace().join("target"));
+    vec!["--target-dir".into(), target.display().to_string(), "--cargo-profile".into(), "release".into()]
+}
+
+/// Runs `midterm ARGS` with a small case scale (the class tests are about the class, not
+/// the checks), returning its output.
+pub fn run(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut command = Command::new(midterm());
+    command.args(args).env_remove("MIDTERM_SEED").env_remove("MIDTERM_POINTS").env("MIDTERM_CASE_SCALE", "0.2");
+    for (k, v) in env {
+        command.env(k, v);
+    }
+    command.output().unwrap()
+}
+
+/// Reads a JSON file.
+pub fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
+}

@@ -1,0 +1,1 @@
+//! A mixed class graded by `midterm grade-class`: grades, resume, seeds, the CSV and JSON outputs.
