@@ -4,6 +4,7 @@
 //! midterm                          # the main job: grade the bundled typical-student submission
 //! midterm grade [--submission NAME | --cmd CMD] [--results results.json] [--seed N | --seed-from ID]
 //! midterm grade-class DIR --out OUT [--jobs N] [--force]   # a folder of hand-ins → a gradebook
+//! midterm autograder gradescope|prairielearn --out OUT      # a platform's autograder bundle
 //! midterm exam ex1|ex2|ex3|ex4 [--fixture F] [--json] [--variant N] [--svg FILE]
 //! midterm serve                    # the oracle over the process protocol (JSON-RPC 2.0 lines)
 //! midterm eval < input.json        # M, c, g, τ, J, S, Ṁ of a robot at states (oracle::eval)
@@ -13,6 +14,7 @@ use clap::{Parser, Subcommand};
 mod class;
 mod exam;
 mod grade;
+mod platform;
 
 use exam::Exercise;
 use std::io::Read;
@@ -33,6 +35,9 @@ enum Command {
     /// Grade a folder of hand-ins (Rust crates, Python programs, any program with a
     /// submission.toml), each in its own process, into per-student results and a gradebook.
     GradeClass(class::ClassArgs),
+    /// Bundle the harness as a Gradescope autograder or a PrairieLearn external grader, or
+    /// (in the platform's container) grade the hand-in there.
+    Autograder(platform::AutograderArgs),
     /// Solve an exercise of the exam from its fixture (or another fixture of the same schema).
     Exam {
         exercise: Exercise,
@@ -70,6 +75,7 @@ fn run(cli: Cli) -> Result<String, String> {
         }
         Some(Command::Grade(args)) => grade::grade(args),
         Some(Command::GradeClass(args)) => class::grade_class(args),
+        Some(Command::Autograder(args)) => platform::command(args),
         Some(Command::Exam { exercise, fixture, json, variant, svg }) => exam::command(exercise, fixture, json, variant, svg),
     }
 }

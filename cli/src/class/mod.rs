@@ -89,7 +89,7 @@ const HARNESS_VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// The harness's workspace, where the CLI was built from (its `properties/` and `oracle/`
 /// are what Rust hand-ins are built against).
-fn harness_root() -> PathBuf {
+pub(crate) fn harness_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
@@ -183,7 +183,7 @@ impl Grader {
     }
 
     /// A report in which every check errored with `why` (a hand-in that could not run).
-    fn everything_errored(&self, seed: &Seed, why: &str) -> Report {
+    pub fn everything_errored(&self, seed: &Seed, why: &str) -> Report {
         let results = properties::grade::registry()
             .iter()
             .map(|check| CheckResult::new(check, Verdict::Errored { message: why.to_string(), calls: Vec::new() }, Duration::ZERO, &self.points))

@@ -1,6 +1,7 @@
 #![allow(dead_code)] // each test binary uses a part of it
 //! A validator for the subset of JSON Schema 2020-12 that the schemas in `fixtures/` use
-//! (`protocol.schema.json`, `gradescope-results.schema.json`), so that each is checked
+//! (`protocol.schema.json`, `gradescope-results.schema.json`,
+//! `prairielearn-results.schema.json`), so that each is checked
 //! against real traffic and real exports.
 //!
 //! Why not a crate: the full validators (`jsonschema` 0.60, `boon` 0.6) pull in regex,
@@ -14,7 +15,7 @@ use serde_json::Value;
 /// Keywords that only annotate.
 const ANNOTATIONS: &[&str] = &["$schema", "$id", "title", "description", "$defs"];
 /// Keywords that constrain, all implemented below.
-const ASSERTIONS: &[&str] = &["$ref", "type", "properties", "required", "additionalProperties", "items", "minItems", "maxItems", "const", "enum", "oneOf", "anyOf"];
+const ASSERTIONS: &[&str] = &["$ref", "type", "properties", "required", "additionalProperties", "items", "minItems", "maxItems", "minimum", "maximum", "const", "enum", "oneOf", "anyOf"];
 
 pub struct Schema {
     root: Value,
@@ -130,6 +131,14 @@ impl Schema {
                 if !obj.contains_key(k) {
                     errors.push(format!("{at}: missing member `{k}`"));
                 }
+            }
+        }
+        if let Some(x) = v.as_f64() {
+            if let Some(min) = map.get("minimum").and_then(Value::as_f64).filter(|min| x < *min) {
+                errors.push(format!("{at}: {x} is below the minimum {min}"));
+            }
+            if let Some(max) = map.get("maximum").and_then(Value::as_f64).filter(|max| x > *max) {
+                errors.push(format!("{at}: {x} is above the maximum {max}"));
             }
         }
         if let Value::Array(items) = v {

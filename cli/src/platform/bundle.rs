@@ -1,0 +1,202 @@
+//! The files of a bundle, and where they are written: a zip (Gradescope uploads one) or a
+//! folder (PrairieLearn's course files live in the course's repository).
+//!
+//! The harness's sources are the files of the workspace that building `midterm` needs: the
+//! root `Cargo.toml` and `Cargo.lock` and every member (a workspace builds only with all its
+//! members), with `fixtures/`, which the oracle and the harness compile in. They are the
+//! files git tracks (`git ls-files`), read from the work tree, so the sources are those the
+//! running `midterm` was built from, uncommitted edits included; outside a git checkout,
+//! every file of those folders but `target/` and hidden ones. Symbolic links are followed
+//! (`cli/fixtures` → `../fixtures`): a zip extractor need not know them.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// One file of a bundle.
+pub struct File {
+    /// Its path in the bundle, with `/`.
+    pub path: String,
+    pub bytes: Vec<u8>,
+    pub executable: bool,
+}
+
+impl File {
+    pub fn text(path: &str, text: &str) -> File {
+        File { path: path.into(), bytes: text.as_bytes().to_vec(), executable: false }
+    }
+    pub fn script(path: &str, text: &str) -> File {
+        File { path: path.into(), bytes: text.as_bytes().to_vec(), executable: true }
+    }
+}
+
+/// What the workspace's build reads: the root manifest and lock, and these folders.
+const SOURCE_FOLDERS: &[&str] = &["oracle", "properties", "cli", "example-submission", "adapters", "fixtures"];
+
+/// The harness's sources (see the module's doc), under `prefix` in the bundle.
+pub fn sources(root: &Path, prefix: &str) -> Result<Vec<File>, String> {
+    if !root.join("Cargo.toml").is_file() || !root.join("properties/Cargo.toml").is_file() {
+        return Err(format!(
+            "the harness's sources are not at {} (where this midterm was built): run it from a checkout of the harness, or ship a prebuilt binary with --binary",
+            root.display()
+        ));
+    }
+    let mut paths = match tracked(root) {
+        Some(paths) => paths,
+        None => {
+            let mut paths = vec!["Cargo.toml".to_string(), "Cargo.lock".to_string()];
+            for folder in SOURCE_FOLDERS {
+                walk(root, &root.join(folder), &mut paths)?;
+            }
+            paths
+        }
+    };
+    paths.retain(|p| p == "Cargo.toml" || p == "Cargo.lock" || SOURCE_FOLDERS.iter().any(|f| p.starts_with(&format!("{f}/"))));
+    let mut files = Vec::new();
+    for rel in paths {
+        let path = root.join(&rel);
+        if path.is_dir() {
+            // A link to a folder (`cli/fixtures`): its files, under the link's name.
+            let mut inner = Vec::new();
+            walk(&path, &path, &mut inner)?;
+            for sub in inner {
+                files.push(read(&path.join(&sub), &format!("{prefix}{rel}/{sub}"))?);
+            }
+        } else if path.exists() {
+            files.push(read(&path, &format!("{prefix}{rel}"))?);
+        }
+    }
+    files.sort_by(|a, b| a.path.cmp(&b.path));
+    files.dedup_by(|a, b| a.path == b.path);
+    Ok(files)
+}
+
+/// The files git tracks under `root`, if it is a git work tree.
+fn tracked(root: &Path) -> Option<Vec<String>> {
+    let out = std::process::Command::new("git").arg("-C").arg(root).args(["ls-files", "-z", "--cached"]).stderr(std::process::Stdio::null()).output().ok()?;
+    if !out.status.success() || out.stdout.is_empty() {
+        return None;
+    }
+    Some(String::from_utf8_lossy(&out.stdout).split('\0').filter(|p| !p.is_empty()).map(String::from).collect())
+}
+
+/// Every file under `dir` (no `target/`, nothing hidden), relative to `base`.
+fn walk(base: &Path, dir: &Path, out: &mut Vec<String>) -> Result<(), String> {
+    for entry in std::fs::read_dir(dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))? {
+        let path = entry.map_err(|e| format!("cannot read {}: {e}", dir.display()))?.path();
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+        if name.starts_with('.') || name == "target" {
+            continue;
+        }
+        if path.is_dir() {
+            walk(base, &path, out)?;
+        } else {
+            out.push(path.strip_prefix(base).unwrap_or(&path).to_string_lossy().replace('\\', "/"));
+        }
+    }
+    Ok(())
+}
+
+fn read(path: &Path, name: &str) -> Result<File, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    Ok(File { path: name.to_string(), bytes, executable: is_executable(path) })
+}
+
+#[cfg(unix)]
+fn is_executable(path: &Path) -> bool {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::metadata(path).is_ok_and(|m| m.permissions().mode() & 0o111 != 0)
+}
+#[cfg(not(unix))]
+fn is_executable(_: &Path) -> bool {
+    false
+}
+
+/// A prebuilt binary, checked to be a file that runs here (`--version`) when it can.
+pub fn binary(path: &Path, name: &str) -> Result<File, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("--binary {}: {e}", path.display()))?;
+    if bytes.get(..4) != Some(b"\x7fELF") {
+        return Err(format!("--binary {}: not a Linux executable (no ELF header); the platforms run Linux x86-64", path.display()));
+    }
+    Ok(File { path: name.into(), bytes, executable: true })
+}
+
+/// Writes `files` into a zip at `out` (deflated; scripts and binaries executable). Times are
+/// the zip format's earliest (1980-01-01), so the same inputs give the same bytes.
+pub fn write_zip(out: &Path, files: &[File]) -> Result<(), String> {
+    use zip::write::SimpleFileOptions;
+    let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", out.display());
+    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|e| fail(&e))?;
+    }
+    let tmp = out.with_extension("zip.tmp");
+    let file = std::fs::File::create(&tmp).map_err(|e| fail(&e))?;
+    let mut zip = zip::ZipWriter::new(std::io::BufWriter::new(file));
+    for f in files {
+        let options = SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated)
+            .unix_permissions(if f.executable { 0o755 } else { 0o644 })
+            .large_file(f.bytes.len() >= u32::MAX as usize);
+        zip.start_file(f.path.as_str(), options).map_err(|e| fail(&e))?;
+        zip.write_all(&f.bytes).map_err(|e| fail(&e))?;
+    }
+    let mut inner = zip.finish().map_err(|e| fail(&e))?;
+    inner.flush().map_err(|e| fail(&e))?;
+    drop(inner);
+    std::fs::rename(&tmp, out).map_err(|e| fail(&e))
+}
+
+/// Writes `files` under the folder `out` (scripts and binaries executable).
+pub fn write_folder(out: &Path, files: &[File]) -> Result<(), String> {
+    for f in files {
+        let path: PathBuf = out.join(&f.path);
+        let fail = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+        std::fs::create_dir_all(path.parent().expect("a file in a folder")).map_err(fail)?;
+        std::fs::write(&path, &f.bytes).map_err(fail)?;
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = if f.executable { 0o755 } else { 0o644 };
+            std::fs::set_permissions(&path, std::fs::Permissions::from_mode(mode)).map_err(fail)?;
+        }
+    }
+    Ok(())
+}
+
+/// Standard base64 (RFC 4648, with padding), for data URLs.
+pub fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let n = chunk.iter().enumerate().fold(0u32, |n, (i, b)| n | u32::from(*b) << (16 - 8 * i));
+        for i in 0..4 {
+            if i <= chunk.len() {
+                out.push(ALPHABET[(n >> (18 - 6 * i) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_is_rfc_4648() {
+        for (plain, coded) in [("", ""), ("f", "Zg=="), ("fo", "Zm8="), ("foo", "Zm9v"), ("foob", "Zm9vYg=="), ("fooba", "Zm9vYmE="), ("foobar", "Zm9vYmFy")] {
+            assert_eq!(base64(plain.as_bytes()), coded);
+        }
+    }
+
+    #[test]
+    fn the_sources_hold_what_the_build_reads() {
+        let files = sources(&crate::class::harness_root(), "harness/").unwrap();
+        let names: Vec<&str> = files.iter().map(|f| f.path.as_str()).collect();
+        for needed in ["harness/Cargo.toml", "harness/Cargo.lock", "harness/cli/src/main.rs", "harness/properties/src/lib.rs", "harness/oracle/Cargo.toml", "harness/adapters/Cargo.toml", "harness/example-submission/Cargo.toml", "harness/fixtures/points.toml", "harness/properties/fixtures/points.toml", "harness/oracle/fixtures/ex1.toml"] {
+            assert!(names.contains(&needed), "{needed} is not in the sources");
+        }
+        assert!(!names.iter().any(|n| n.contains("/target/") || n.contains("/.git/")), "build output in the sources");
+    }
+}
