@@ -148,7 +148,7 @@ fn grade(autograder: &Path, options: GradingOptions) -> Result<(serde_json::Valu
     match graded {
         Ok((handin, record, dir)) => {
             let mut json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("results.json")).map_err(|e| format!("cannot read the results: {e}"))?).map_err(|e| format!("the results are not JSON: {e}"))?;
-            let head = about(&format!("Graded {}: {}", super::describe(&handin), record.outcome));
+            let head = about(&format!("Graded {}: {}", super::describe(&handin), super::outcome(&record, &job.options)));
             json["output"] = format!("{head}\n{}", json["output"].as_str().unwrap_or_default()).into();
             let report = std::fs::read_to_string(dir.join("report.txt")).unwrap_or_default();
             Ok((json, format!("{head}\n{report}")))

@@ -203,6 +203,7 @@ pub fn manifest_id(handin: &Handin) -> Option<String> {
 pub struct Job {
     pub grader: Grader,
     pub work: PathBuf,
+    pub options: GradingOptions,
 }
 
 impl Job {
@@ -214,8 +215,8 @@ impl Job {
         if options.target_dir.is_none() {
             options.target_dir = Some(crate::class::harness_root().join("target"));
         }
-        let grader = Grader::new(options, &work.join(".build"))?;
-        Ok(Job { grader, work: work.to_path_buf() })
+        let grader = Grader::new(options.clone(), &work.join(".build"))?;
+        Ok(Job { grader, work: work.to_path_buf(), options })
     }
 
     /// Grades `handin` as `grade-class` grades one entry: its record and the folder of its
@@ -313,12 +314,22 @@ fn flat_crate(dir: &Path, files: &[String], into: &Path) -> Result<PathBuf, Stri
 /// What a hand-in is, for the results: `a Python program (student.py)`.
 pub fn describe(handin: &Handin) -> String {
     let name = handin.entry.file_name().and_then(|n| n.to_str()).unwrap_or("?");
-    let kind = match &handin.kind {
-        Kind::Rust { .. } => "a Rust crate".to_string(),
-        Kind::Program { language, .. } if language == "python" => "a Python program".to_string(),
-        Kind::Program { language, .. } => format!("a program ({language})"),
-    };
-    format!("{kind} ({name})")
+    match &handin.kind {
+        Kind::Rust { .. } => format!("a Rust crate ({name})"),
+        Kind::Program { language, .. } if language == "python" => format!("a Python program ({name})"),
+        Kind::Program { language, .. } if language == "program" => format!("a program ({name}/submission.toml)"),
+        Kind::Program { language, .. } => format!("a {language} program ({name}/submission.toml)"),
+    }
+}
+
+/// The outcome of a grading, said for the student.
+pub fn outcome(record: &Record, options: &GradingOptions) -> String {
+    match record.outcome.as_str() {
+        "errored" => "errored (the program never answered)".into(),
+        "build failed" => "build failed (it does not compile)".into(),
+        "timed out" => format!("timed out (the hand-in budget of {} s ran out; the checks not run score 0)", options.handin_budget),
+        other => other.into(),
+    }
 }
 
 /// Writes `text` to `path` through a temporary file, creating the folder.

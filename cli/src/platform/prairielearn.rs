@@ -209,7 +209,7 @@ fn grade_job(grade: &Path, job: &Job) -> (Value, String) {
             return (json!({ "gradable": false, "message": message }), message);
         }
     };
-    let head = format!("Graded {}: {}; {cases}.", super::describe(&handin), record.outcome);
+    let head = format!("Graded {}: {}; {cases}.", super::describe(&handin), super::outcome(&record, &job.options));
     let json = results(&gs, &record, &dir.join("figures"), &head);
     let summary = format!("{head} {}", gs["output"].as_str().unwrap_or_default());
     (json, summary)

@@ -46,7 +46,8 @@ else
         export PATH="/usr/local/cargo/bin:$PATH"
     fi
     cd "$SOURCE/harness"
-    cargo build --release --locked -p midterm-cli
+    # Into harness/target whatever CARGO_TARGET_DIR says: the runners are built there too.
+    cargo build --release --locked -p midterm-cli --target-dir "$SOURCE/harness/target"
     mkdir -p "$SOURCE/bin"
     ln -sf ../harness/target/release/midterm "$SOURCE/bin/midterm"
 fi

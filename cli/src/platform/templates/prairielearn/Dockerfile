@@ -17,7 +17,7 @@ RUN apt-get update \
     && rm -rf /var/lib/apt/lists/*
 COPY harness /opt/midterm/harness
 WORKDIR /opt/midterm/harness
-RUN cargo build --release --locked -p midterm-cli \
+RUN cargo build --release --locked -p midterm-cli --target-dir /opt/midterm/harness/target \
     && ln -s /opt/midterm/harness/target/release/midterm /usr/local/bin/midterm \
     && midterm --version
 ENV CARGO_NET_OFFLINE=true
