@@ -5,7 +5,7 @@
 //! midterm grade [--submission NAME | --cmd CMD] [--results results.json] [--seed N | --seed-from ID]
 //! midterm grade-class DIR --out OUT [--jobs N] [--force]   # a folder of hand-ins → a gradebook
 //! midterm exam ex1|ex2|ex3|ex4 [--fixture F] [--json] [--variant N] [--svg FILE]
-//! midterm serve                    # the oracle over the process protocol (JSON-RPC 2.0 lines)
+//! midterm serve [--submission S | --mutant M]   # over the process protocol (JSON-RPC 2.0 lines)
 //! midterm eval < input.json        # M, c, g, τ, J, S, Ṁ of a robot at states (oracle::eval)
 //! ```
 
@@ -13,6 +13,7 @@ use clap::{Parser, Subcommand};
 mod class;
 mod exam;
 mod grade;
+mod serve;
 
 use exam::Exercise;
 use std::io::Read;
@@ -50,8 +51,9 @@ enum Command {
         #[arg(long)]
         svg: Option<PathBuf>,
     },
-    /// Serve the oracle over the process protocol (JSON-RPC 2.0, one object per line).
-    Serve,
+    /// Serve the oracle (or another bundled submission, a mutant) over the process protocol
+    /// (JSON-RPC 2.0, one object per line).
+    Serve(serve::ServeArgs),
     /// Evaluate the dynamics of a robot at given states: one JSON document on stdin
     /// (`{"robot": …, "states": […]}`), one on stdout (`{"results": […], "warnings": […]}`);
     /// see `oracle::eval` for the schema.
@@ -63,11 +65,7 @@ fn run(cli: Cli) -> Result<String, String> {
     match cli.command {
         None => grade::grade(grade::GradeArgs::default()),
         Some(Command::Eval) => eval(),
-        Some(Command::Serve) => {
-            let stdin = std::io::stdin();
-            properties::process::server::serve(&properties::submissions::Oracle, stdin.lock(), std::io::stdout().lock()).map_err(|e| format!("serve: {e}"))?;
-            Ok(String::new())
-        }
+        Some(Command::Serve(args)) => serve::command(args),
         Some(Command::Grade(args)) => grade::grade(args),
         Some(Command::GradeClass(args)) => class::grade_class(args),
         Some(Command::Exam { exercise, fixture, json, variant, svg }) => exam::command(exercise, fixture, json, variant, svg),

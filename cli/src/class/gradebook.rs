@@ -127,11 +127,13 @@ pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), St
 
 /// The run as a table: one line per student and the total wall time.
 pub fn table(records: &[Record], wall_seconds: f64, jobs: usize) -> String {
-    let width = records.iter().map(|r| r.id.len()).max().unwrap_or(7).max(7);
-    let mut s = format!("{:<width$}  {:<10} {:<12} {:>13} {:>9} {:>9}\n", "student", "language", "outcome", "score", "build", "grading");
+    let width = |f: fn(&Record) -> usize, title: &str| records.iter().map(f).max().unwrap_or(0).max(title.len());
+    let (id, language, outcome) = (width(|r| r.id.chars().count(), "student"), width(|r| r.language.chars().count(), "language"), width(|r| r.outcome.len(), "outcome"));
+    let mut s = format!("{:<id$}  {:<language$}  {:<outcome$}  {:>13}  {:>8}  {:>8}\n", "student", "language", "outcome", "score", "build", "grading");
     for r in records {
         let build = r.build_seconds.map_or("-".to_string(), |b| format!("{b:.1} s"));
-        s.push_str(&format!("{:<width$}  {:<10} {:<12} {:>6.1} / {:<5.1} {:>9} {:>7.1} s\n", r.id, r.language, r.outcome, r.score, r.max_score, build, r.grade_seconds));
+        let score = format!("{:.1} / {:.1}", r.score, r.max_score);
+        s.push_str(&format!("{:<id$}  {:<language$}  {:<outcome$}  {score:>13}  {build:>8}  {:>6.1} s\n", r.id, r.language, r.outcome, r.grade_seconds));
     }
     s.push_str(&format!("{} hand-ins graded in {wall_seconds:.1} s of wall time with {jobs} jobs\n", records.len()));
     s

@@ -70,7 +70,7 @@ pub struct Record {
     /// `rust`, `python`, or the manifest's language.
     pub language: String,
     /// `graded`, `errored` (every check errored: the program never answered), `build
-    /// failed`, `timed out` (the hand-in budget ran out), or `cached` (in the run's table
+    /// failed`, `harness error` (the harness could not run the grading), `timed out` (the hand-in budget ran out), or `cached` (in the run's table
     /// only).
     pub outcome: String,
     pub score: f64,
@@ -162,7 +162,11 @@ impl Grader {
             }
             Ok((command, build_seconds)) => {
                 let start = Instant::now();
-                let (outcome, results) = self.run(handin, &command, &seed, dir)?;
+                // The harness failing to grade one hand-in (it cannot start itself) is
+                // that hand-in's error, said in its results; the class goes on.
+                let (outcome, results) = self
+                    .run(handin, &command, &seed, dir)
+                    .unwrap_or_else(|why| ("harness error", self.everything_errored(&seed, &format!("the harness could not grade this hand-in: {why}")).to_gradescope()));
                 (outcome, results, build_seconds, start.elapsed().as_secs_f64())
             }
         };
@@ -178,7 +182,12 @@ impl Grader {
             grade_seconds,
             key,
         };
-        write_atomically(&dir.join("record.json"), &serde_json::to_string_pretty(&record).expect("a record serialises"))?;
+        // An interrupted grading is not kept: the next run grades the hand-in again.
+        if outcome == "interrupted" {
+            let _ = std::fs::remove_file(dir.join("record.json"));
+        } else {
+            write_atomically(&dir.join("record.json"), &serde_json::to_string_pretty(&record).expect("a record serialises"))?;
+        }
         Ok(record)
     }
 
@@ -202,16 +211,16 @@ impl Grader {
         if let Some(points) = &self.options.points {
             child.arg("--points").arg(points);
         }
-        let mut child = child.current_dir(&handin.folder).stdin(std::process::Stdio::null()).stdout(report_txt).stderr(std::process::Stdio::null()).spawn().map_err(|e| format!("cannot start the grading of {}: {e}", handin.id))?;
+        let mut child = child.current_dir(&handin.folder).stdin(std::process::Stdio::null()).stderr(report_txt.try_clone().map_err(|e| format!("cannot write report.txt: {e}"))?).stdout(report_txt).spawn().map_err(|e| format!("cannot start the grading of {}: {e}", handin.id))?;
         let deadline = Instant::now() + Duration::from_secs_f64(self.options.handin_budget);
         let mut outcome = "graded";
         loop {
             match child.try_wait() {
                 Ok(Some(_)) => break,
-                Ok(None) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(50)),
+                Ok(None) if Instant::now() < deadline && !interrupted() => std::thread::sleep(Duration::from_millis(50)),
                 Ok(None) => {
                     // SIGTERM first: `grade` writes the report of the checks done so far.
-                    outcome = "timed out";
+                    outcome = if interrupted() { "interrupted" } else { "timed out" };
                     #[cfg(unix)]
                     if let Ok(pid) = i32::try_from(child.id()) {
                         // SAFETY: kill(2) on our own child's pid; no memory is touched.
@@ -230,6 +239,10 @@ impl Grader {
                 Err(e) => return Err(format!("grading {}: {e}", handin.id)),
             }
         }
+        // A Ctrl-C at the terminal reaches the grading child itself.
+        if interrupted() {
+            outcome = "interrupted";
+        }
         match gradebook::read_results(&results) {
             Ok(json) => {
                 let _ = std::fs::remove_file(&results);
@@ -246,9 +259,24 @@ impl Grader {
     }
 }
 
+/// Whether SIGINT, SIGTERM or SIGHUP asked `grade-class` to stop.
+fn interrupted() -> bool {
+    #[cfg(unix)]
+    return properties::process::interrupt::stopped();
+    #[cfg(not(unix))]
+    false
+}
+
 /// `midterm grade-class`: grades the class, writes the gradebook, and returns the table.
+///
+/// On SIGINT, SIGTERM or SIGHUP no further hand-in starts, the running gradings write the
+/// reports of their checks so far, the gradebook is written for the hand-ins done, and
+/// the program ends by the signal; the same command then resumes (the interrupted and the
+/// unstarted hand-ins are graded, the others reused).
 pub fn grade_class(args: ClassArgs) -> Result<String, String> {
     let start = Instant::now();
+    #[cfg(unix)]
+    properties::process::interrupt::stop_on_signal();
     let out = std::path::absolute(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     let handins = handin::discover(&args.dir)?;
     if handins.is_empty() {
@@ -262,6 +290,9 @@ pub fn grade_class(args: ClassArgs) -> Result<String, String> {
     std::thread::scope(|scope| {
         for _ in 0..jobs.min(handins.len()) {
             scope.spawn(|| loop {
+                if interrupted() {
+                    break;
+                }
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some(handin) = handins.get(i) else { break };
                 let record = grader.grade(handin, &out.join(&handin.id), args.force).map_err(|e| format!("{}: {e}", handin.id));
@@ -276,5 +307,10 @@ pub fn grade_class(args: ClassArgs) -> Result<String, String> {
     records.sort_by(|a, b| a.id.cmp(&b.id));
     let wall = start.elapsed().as_secs_f64();
     gradebook::write(&out, &records, wall)?;
-    Ok(gradebook::table(&records, wall, jobs))
+    let mut table = gradebook::table(&records, wall, jobs);
+    if interrupted() {
+        let unfinished = handins.len() - records.iter().filter(|r| r.outcome != "interrupted").count();
+        table.push_str(&format!("INTERRUPTED: {unfinished} of {} hand-ins not graded; run the same command again to resume\n", handins.len()));
+    }
+    Ok(table)
 }

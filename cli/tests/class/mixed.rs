@@ -1,1 +1,264 @@
-//! A mixed class graded by `midterm grade-class`: grades, resume, seeds, the CSV and JSON outputs.
+//! A mixed class graded by `midterm grade-class`: the grades of each kind of hand-in, the
+//! per-student seeds, resuming after an interrupt, and the CSV and JSON outputs.
+
+use crate::common::{self, json, run, scratch};
+use properties::config::Seed;
+use serde_json::Value;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// `grade-class CLASS --out OUT` with short timeouts (a hanging hand-in costs seconds).
+fn grade_class(class: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec!["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "2", "--timeout", "2", "--handin-budget", "120"];
+    args.extend_from_slice(extra);
+    run(&args, &[])
+}
+
+fn ok(output: &std::process::Output) -> String {
+    let text = format!("{}{}", String::from_utf8_lossy(&output.stdout), String::from_utf8_lossy(&output.stderr));
+    assert!(output.status.success(), "grade-class failed ({}):\n{text}", output.status);
+    text
+}
+
+/// `student → (outcome, total)` from grades.csv, which must have one column per check.
+fn grades(out: &Path) -> Vec<(String, String, f64)> {
+    let csv = std::fs::read_to_string(out.join("grades.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let checks: Vec<&str> = properties::grade::registry().iter().map(|c| c.name).collect();
+    assert_eq!(header[..5], ["student", "language", "outcome", "total", "max"]);
+    assert_eq!(header[5..], checks[..], "one column per check, in the registry's order");
+    lines
+        .map(|line| {
+            let fields: Vec<&str> = line.split(',').collect();
+            assert_eq!(fields.len(), header.len(), "{line}");
+            let points: f64 = fields[5..].iter().map(|p| p.parse::<f64>().unwrap()).sum();
+            let total: f64 = fields[3].parse().unwrap();
+            assert!((points - total).abs() < 1e-9, "the checks' points add up to the total: {line}");
+            (fields[0].to_string(), fields[2].to_string(), total)
+        })
+        .collect()
+}
+
+fn message_of(results: &Value, check: &str) -> String {
+    let test = results["tests"].as_array().unwrap().iter().find(|t| t["name"] == check).unwrap();
+    test["output"].as_str().unwrap().to_string()
+}
+
+/// A class of programs: the Python example, the oracle behind a manifest, a program that
+/// hangs and one that exits at once. Each gets its grade (18, full marks, 0 errored, 0
+/// errored naming the exit status), each report carries the seed of its student id, and
+/// the hanging one costs seconds, not minutes.
+#[test]
+fn a_class_of_programs_gets_each_its_grade_and_its_seed() {
+    let dir = scratch("programs");
+    let (class, out) = (dir.join("in"), dir.join("out"));
+    std::fs::create_dir_all(&class).unwrap();
+    common::python(&class, "alice");
+    common::oracle(&class, "bob");
+    common::hanging(&class, "eve");
+    common::crashing(&class, "frank");
+    let start = Instant::now();
+    let table = ok(&grade_class(&class, &out, &[]));
+    let wall = start.elapsed();
+
+    let points = properties::grade::Points::default_file().unwrap();
+    let max: f64 = properties::grade::registry().iter().map(|c| points.points(c.name, c.default_points)).sum();
+    let expected = [("alice", "graded", 18.0), ("bob", "graded", max), ("eve", "errored", 0.0), ("frank", "errored", 0.0)];
+    let got = grades(&out);
+    assert_eq!(got.iter().map(|(s, o, t)| (s.as_str(), o.as_str(), *t)).collect::<Vec<_>>(), expected, "{table}");
+    for (id, _, _) in expected {
+        let results = json(&out.join(id).join("results.json"));
+        assert_eq!(results["extra_data"]["seed"].as_u64(), Some(Seed::from_id(id).unwrap().value), "{id}'s seed is the hash of its id");
+        assert!(results["output"].as_str().unwrap().contains(&Seed::from_id(id).unwrap().value.to_string()), "the seed is printed");
+        assert!(std::fs::read_to_string(out.join(id).join("report.txt")).unwrap().contains("seed"), "{id}'s report.txt");
+    }
+    let frank = json(&out.join("frank/results.json"));
+    assert!(message_of(&frank, "kinematics_matches_oracle").contains("status 3"), "{}", message_of(&frank, "kinematics_matches_oracle"));
+    let eve = json(&out.join("eve/results.json"));
+    assert!(message_of(&eve, "kinematics_matches_oracle").contains("ERRORED"));
+    let eve_seconds = json(&out.join("eve/record.json"))["grade_seconds"].as_f64().unwrap();
+    assert!(eve_seconds < 60.0, "a hanging hand-in is given up in seconds: {eve_seconds} s");
+    assert!(table.contains("hand-ins graded in") && table.contains("2 jobs"), "{table}");
+    eprintln!("class of 4 graded in {wall:?}");
+
+    // summary.json: the pass rate of each check, failure reasons by kind, the distribution.
+    let summary = json(&out.join("summary.json"));
+    assert_eq!(summary["students"], 4);
+    let checks = summary["checks"].as_array().unwrap();
+    assert_eq!(checks.len(), properties::grade::registry().len());
+    let rate = |name: &str| checks.iter().find(|c| c["check"] == name).unwrap()["pass_rate"].as_f64().unwrap();
+    assert_eq!(rate("kinematics_matches_oracle"), 0.5, "alice and bob pass it, eve and frank do not");
+    assert_eq!(rate("tp_matches_oracle"), 0.25, "only bob passes it (alice's TP is wrong)");
+    let bins: u64 = summary["distribution"].as_array().unwrap().iter().map(|b| b["students"].as_u64().unwrap()).sum();
+    assert_eq!(bins, 4);
+    assert_eq!(summary["distribution"][9]["students"], 1, "bob in the top bin");
+    assert_eq!(summary["distribution"][0]["students"], 2, "eve and frank in the bottom bin");
+    let reasons = summary["failure_reasons"].as_array().unwrap();
+    assert!(reasons.iter().any(|r| r["status"] == "errored" && r["count"].as_u64().unwrap() >= 2), "{reasons:#?}");
+    assert!(reasons.iter().any(|r| r["status"] == "not implemented"), "alice skips the energy: {reasons:#?}");
+    let counts: Vec<u64> = reasons.iter().map(|r| r["count"].as_u64().unwrap()).collect();
+    assert!(counts.windows(2).all(|w| w[0] >= w[1]), "most common first: {counts:?}");
+}
+
+/// Seeds differ between students and are stable: two copies of one program under two ids
+/// get the seeds of their ids, and a forced regrade gives each the same results again.
+#[test]
+fn seeds_differ_between_students_and_a_regrade_gives_the_same_cases() {
+    let dir = scratch("seeds");
+    let (class, out) = (dir.join("in"), dir.join("out"));
+    std::fs::create_dir_all(&class).unwrap();
+    common::python(&class, "s1001");
+    common::python(&class, "s1002");
+    ok(&grade_class(&class, &out, &[]));
+    // The cases and verdicts, what a regrade must reproduce (not the timings, nor the
+    // child's stderr excerpt, which depends on when its pipe was read).
+    let cases = |id: &str| {
+        let results = json(&out.join(id).join("results.json"));
+        let first_line = |m: &Value| m.as_str().unwrap_or_default().lines().next().unwrap_or_default().to_string();
+        let tests: Vec<Value> = results["tests"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| serde_json::json!([t["name"], t["score"], t["extra_data"]["counterexample"], first_line(&t["extra_data"]["message"])]))
+            .collect();
+        (results["extra_data"]["seed"].as_u64().unwrap(), tests)
+    };
+    let (first, second) = (cases("s1001"), cases("s1002"));
+    assert_eq!(first.0, Seed::from_id("s1001").unwrap().value);
+    assert_eq!(second.0, Seed::from_id("s1002").unwrap().value);
+    assert_ne!(first.0, second.0);
+    assert_ne!(first.1, second.1, "other seeds, other minimal counterexamples");
+    let again = ok(&grade_class(&class, &out, &["--force"]));
+    assert!(!again.contains("cached"), "--force grades every hand-in again:\n{again}");
+    assert_eq!(cases("s1001"), first, "a regrade gives the same cases");
+    assert_eq!(cases("s1002"), second);
+}
+
+/// A re-run reuses a hand-in whose files, harness version and seed are unchanged; a hand-in
+/// whose files changed is graded again.
+#[test]
+fn a_rerun_reuses_unchanged_handins_and_grades_changed_ones() {
+    let dir = scratch("rerun");
+    let (class, out) = (dir.join("in"), dir.join("out"));
+    std::fs::create_dir_all(&class).unwrap();
+    common::python(&class, "ann");
+    common::crashing(&class, "ben");
+    ok(&grade_class(&class, &out, &[]));
+    let again = ok(&grade_class(&class, &out, &[]));
+    assert_eq!(grades(&out).iter().map(|g| g.1.as_str()).collect::<Vec<_>>(), ["cached", "cached"], "{again}");
+    std::fs::write(class.join("ben/submission.toml"), "command = \"exit 4\"\n").unwrap();
+    let changed = ok(&grade_class(&class, &out, &[]));
+    let rows = grades(&out);
+    assert_eq!((rows[0].1.as_str(), rows[1].1.as_str()), ("cached", "errored"), "{changed}");
+    assert!(message_of(&json(&out.join("ben/results.json")), "kinematics_matches_oracle").contains("status 4"));
+}
+
+/// An interrupted run (SIGINT while a hand-in is graded) writes the gradebook of the
+/// hand-ins done, says it was interrupted and ends by the signal; the same command then
+/// resumes: the finished hand-ins are reused, the interrupted and unstarted ones graded,
+/// and the grades equal those of an uninterrupted run.
+#[test]
+#[cfg(unix)]
+fn an_interrupted_class_resumes_where_it_stopped() {
+    let dir = scratch("resume");
+    let (class, out) = (dir.join("in"), dir.join("out"));
+    std::fs::create_dir_all(&class).unwrap();
+    for id in ["a1", "a2", "a3"] {
+        common::python(&class, id);
+    }
+    let child = std::process::Command::new(common::midterm())
+        .args(["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "1"])
+        .env("MIDTERM_CASE_SCALE", "0.2")
+        .env_remove("MIDTERM_SEED")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Interrupt while the second hand-in is graded.
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while !(out.join("a1/record.json").is_file() && out.join("a2/report.txt").is_file()) {
+        assert!(Instant::now() < deadline, "the first hand-in was never graded");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    // SAFETY: kill(2) on our own child's pid.
+    unsafe {
+        libc::kill(child.id() as i32, libc::SIGINT);
+    }
+    let interrupted = child.wait_with_output().unwrap();
+    let text = String::from_utf8_lossy(&interrupted.stdout);
+    use std::os::unix::process::ExitStatusExt;
+    assert!(interrupted.status.signal() == Some(libc::SIGINT) || interrupted.status.code() == Some(130), "ends by the signal: {}", interrupted.status);
+    assert!(text.contains("INTERRUPTED") && text.contains("run the same command again"), "{text}");
+    assert!(out.join("grades.csv").is_file(), "the gradebook of the hand-ins done is written");
+    assert!(!out.join("a2/record.json").exists(), "an interrupted grading is not kept");
+    assert!(!out.join("a3/results.json").exists(), "no hand-in starts after the interrupt");
+
+    let resumed = ok(&run(&["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "1"], &[]));
+    let rows = grades(&out);
+    assert_eq!(rows.iter().map(|r| (r.0.as_str(), r.1.as_str())).collect::<Vec<_>>(), [("a1", "cached"), ("a2", "graded"), ("a3", "graded")], "{resumed}");
+    assert!(rows.iter().all(|r| r.2 == 18.0), "the grades of an uninterrupted run: {rows:?}");
+}
+
+/// An entry of the class folder that is no hand-in stops the run before any grading,
+/// naming it (a class never loses a student silently); so do two hand-ins of one id.
+#[test]
+fn an_entry_that_is_no_handin_or_a_duplicate_id_is_an_error_naming_it() {
+    let dir = scratch("entries");
+    let (class, out) = (dir.join("in"), dir.join("out"));
+    std::fs::create_dir_all(class.join("notes")).unwrap();
+    common::python(&class, "alice");
+    let output = grade_class(&class, &out, &[]);
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success() && err.contains("notes") && err.contains("not a hand-in"), "{err}");
+    assert!(!out.join("alice").exists(), "nothing is graded");
+
+    std::fs::remove_dir(class.join("notes")).unwrap();
+    common::manifest(&class, "alice-again", "exit 1", None);
+    std::fs::write(class.join("alice-again/submission.toml"), "command = \"exit 1\"\nstudent_id = \"alice\"\n").unwrap();
+    let output = grade_class(&class, &out, &[]);
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success() && err.contains("two hand-ins have the student id \"alice\""), "{err}");
+}
+
+/// Rust hand-ins, each built into its own runner process: the example crate gets its
+/// grade, a crate that does not compile gets 0 with the compiler's error in every check's
+/// feedback, and a crate that aborts in one method loses only its own checks; the build
+/// times are reported.
+#[test]
+#[ignore = "builds Rust hand-ins in the release profile: .ci/class"]
+fn a_mixed_class_with_rust_crates_gets_the_expected_grades() {
+    let dir = scratch("rust");
+    let (class, out) = (dir.join("in"), dir.join("out"));
+    std::fs::create_dir_all(&class).unwrap();
+    common::rust_crate(&class, "carol", |lib| lib);
+    common::broken_crate(&class, "dave");
+    // Aborts the whole process in the pseudoinverse: only this hand-in is touched.
+    common::rust_crate(&class, "gus", |lib| lib.replacen("pinv(j, 0.0)\n", "std::process::abort()\n", 1));
+    common::python(&class, "alice");
+    let build = common::rust_build_args();
+    let build: Vec<&str> = build.iter().map(String::as_str).collect();
+    let table = ok(&grade_class(&class, &out, &build));
+    let rows = grades(&out);
+    let find = |id: &str| rows.iter().find(|r| r.0 == id).unwrap().clone();
+    assert_eq!(find("alice").2, 18.0, "{table}");
+    let carol = find("carol");
+    assert_eq!((carol.1.as_str(), carol.2), ("graded", 35.0), "{table}");
+    let dave = find("dave");
+    assert_eq!((dave.1.as_str(), dave.2), ("build failed", 0.0), "{table}");
+    let dave_results = json(&out.join("dave/results.json"));
+    let message = message_of(&dave_results, "pg_matches_oracle");
+    assert!(message.contains("does not compile") && message.contains("src/lib.rs") && message.contains("error"), "{message}");
+    let gus = find("gus");
+    assert_eq!(gus.1, "graded", "{table}");
+    assert!(gus.2 > 0.0 && gus.2 < carol.2, "gus loses the checks that call the pseudoinverse only: {gus:?}, {table}");
+    let gus_results = json(&out.join("gus/results.json"));
+    assert!(message_of(&gus_results, "pseudoinverse_penrose").contains("SIGABRT"), "{}", message_of(&gus_results, "pseudoinverse_penrose"));
+    for id in ["carol", "dave", "gus"] {
+        let record = json(&out.join(id).join("record.json"));
+        assert!(record["build_seconds"].as_f64().is_some_and(|s| s > 0.0), "{id}: {record}");
+        assert_eq!(record["language"], "rust");
+    }
+    assert!(table.lines().any(|l| l.starts_with("carol") && l.contains(" s ")), "the table shows the build time:\n{table}");
+}
