@@ -3,7 +3,9 @@
 //! - `grades.csv`: student, language, outcome, total, maximum, then the points of each
 //!   check (columns in the registry's order);
 //! - `summary.json`: the pass rate per check, the most common failure reasons grouped by
-//!   message kind, the score distribution (ten bins of the percentage), and the timings.
+//!   status and message kind (numbers masked; most students first, with the number of check
+//!   results and the checks), the score distribution (ten bins of the percentage), and the
+//!   timings.
 
 use super::Record;
 use serde_json::{json, Value};
@@ -86,21 +88,32 @@ pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), St
             json!({ "check": c, "pass_rate": passed as f64 / n, "counts": counts })
         })
         .collect();
-    let mut reasons: BTreeMap<(String, String), (usize, Vec<String>)> = BTreeMap::new();
-    for (_, tests) in &students {
+    // A reason's students, and the checks it failed (a hand-in that does not compile is
+    // one student, however many checks it errs).
+    #[derive(Default)]
+    struct Reason {
+        count: usize,
+        students: std::collections::BTreeSet<String>,
+        checks: std::collections::BTreeSet<String>,
+    }
+    let mut reasons: BTreeMap<(String, String), Reason> = BTreeMap::new();
+    for (record, tests) in &students {
         for (check, (status, _, message)) in tests {
             if status != "passed" {
-                let entry = reasons.entry((status.clone(), message_kind(message))).or_default();
-                entry.0 += 1;
-                if !entry.1.contains(check) {
-                    entry.1.push(check.clone());
-                }
+                let reason = reasons.entry((status.clone(), message_kind(message))).or_default();
+                reason.count += 1;
+                reason.students.insert(record.id.clone());
+                reason.checks.insert(check.clone());
             }
         }
     }
-    let mut reasons: Vec<((String, String), (usize, Vec<String>))> = reasons.into_iter().collect();
-    reasons.sort_by(|a, b| b.1 .0.cmp(&a.1 .0).then_with(|| a.0.cmp(&b.0)));
-    let reasons: Vec<Value> = reasons.iter().take(20).map(|((status, kind), (count, checks))| json!({ "status": status, "message": kind, "count": count, "checks": checks })).collect();
+    let mut reasons: Vec<((String, String), Reason)> = reasons.into_iter().collect();
+    reasons.sort_by(|a, b| (b.1.students.len(), b.1.count).cmp(&(a.1.students.len(), a.1.count)).then_with(|| a.0.cmp(&b.0)));
+    let reasons: Vec<Value> = reasons
+        .iter()
+        .take(20)
+        .map(|((status, kind), r)| json!({ "status": status, "message": kind, "students": r.students.len(), "count": r.count, "checks": r.checks }))
+        .collect();
     let mut bins = [0usize; 10];
     for r in records {
         let percent = if r.max_score > 0.0 { 100.0 * r.score / r.max_score } else { 0.0 };

@@ -95,10 +95,11 @@ fn a_class_of_programs_gets_each_its_grade_and_its_seed() {
     assert_eq!(summary["distribution"][9]["students"], 1, "bob in the top bin");
     assert_eq!(summary["distribution"][0]["students"], 2, "eve and frank in the bottom bin");
     let reasons = summary["failure_reasons"].as_array().unwrap();
-    assert!(reasons.iter().any(|r| r["status"] == "errored" && r["count"].as_u64().unwrap() >= 2), "{reasons:#?}");
-    assert!(reasons.iter().any(|r| r["status"] == "not implemented"), "alice skips the energy: {reasons:#?}");
-    let counts: Vec<u64> = reasons.iter().map(|r| r["count"].as_u64().unwrap()).collect();
-    assert!(counts.windows(2).all(|w| w[0] >= w[1]), "most common first: {counts:?}");
+    let errored: u64 = reasons.iter().filter(|r| r["status"] == "errored").map(|r| r["students"].as_u64().unwrap()).sum();
+    assert!(errored >= 2, "eve's and frank's errors: {reasons:#?}");
+    assert!(reasons.iter().any(|r| r["status"] == "not implemented" && r["students"] == 1), "alice skips the energy: {reasons:#?}");
+    let students: Vec<u64> = reasons.iter().map(|r| r["students"].as_u64().unwrap()).collect();
+    assert!(students.windows(2).all(|w| w[0] >= w[1]), "most students first: {students:?}");
 }
 
 /// Seeds differ between students and are stable: two copies of one program under two ids
