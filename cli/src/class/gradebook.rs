@@ -122,7 +122,8 @@ pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), St
         "failure_reasons": reasons,
         "records": records,
     });
-    std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&summary).expect("JSON serialises")).map_err(|e| format!("cannot write summary.json: {e}"))
+    std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&summary).expect("JSON serialises")).map_err(|e| format!("cannot write summary.json: {e}"))?;
+    super::html::write(out)
 }
 
 /// The run as a table: one line per student and the total wall time.

@@ -12,6 +12,7 @@
 
 pub mod gradebook;
 pub mod handin;
+pub mod html;
 pub mod rust;
 
 use clap::Args;

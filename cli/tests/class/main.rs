@@ -7,3 +7,4 @@
 mod schema;
 mod common;
 mod mixed;
+mod pages;
