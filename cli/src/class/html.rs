@@ -11,6 +11,7 @@
 //! so to the browser); every text taken from the results is HTML-escaped.
 
 use serde_json::Value;
+use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -35,7 +36,7 @@ pub fn write(out: &Path) -> Result<(), String> {
 }
 
 /// A student's record with the outcome of their `record.json` (the run's record says
-/// `cached` for results reused from an earlier run): `graded`, and `cached: true`.
+/// `cached` for results reused from an earlier run), e.g. `graded`, and `cached: true`.
 fn with_outcome_on_disk(record: &Value, on_disk: Option<Value>) -> Value {
     let mut record = record.clone();
     if record["outcome"] == "cached" {
@@ -142,7 +143,7 @@ table.diff{width:100%;table-layout:fixed}table.diff td{padding:0 .3rem 0 0;borde
 td.num,th.num{text-align:right}table.reasons td:nth-child(3){width:50%}table.reasons code{font-size:12px}
 details{margin:.3rem 0}summary{cursor:pointer;color:#333}
 figure{margin:.5rem 0}figure svg{max-width:min(100%,36rem);height:auto;border:1px solid #ddd}figcaption{color:#666;font-size:.9rem}
-ul.passed{padding-left:1.2rem}ul.passed li{margin:.1rem 0}
+ul.passed{list-style:none;padding-left:0}ul.passed li{margin:.15rem 0}
 svg.chart{max-width:100%;height:auto}
 .legend span{margin-right:1rem}.legend i{display:inline-block;width:.8em;height:.8em;margin-right:.3em;vertical-align:-.05em}
 ";
@@ -201,8 +202,14 @@ fn feedback_page(record: &Value, results: &Result<Value, String>, figure: impl F
             continue;
         }
         let _ = writeln!(body, "<h2 id=\"{}\">{heading} ({})</h2>\n<p class=\"note\">{}</p>", class_of(status), group.len(), escape(meaning));
+        // A long message shown once per group (a build's errors, a report that never came).
+        let mut shown: HashMap<String, &str> = HashMap::new();
         for (i, test) in group.iter().enumerate() {
-            body.push_str(&check_in_full(test, &format!("{}-{i}-", class_of(status)), &figure));
+            let message = message_of(test);
+            let long = message.lines().count() > 3 || message.len() > 400;
+            let same_as = if long { shown.get(&message).copied() } else { None };
+            body.push_str(&check_in_full(test, &message, same_as, &format!("{}-{i}-", class_of(status)), &figure));
+            shown.entry(message).or_insert_with(|| str_of(test, "name"));
         }
     }
     let passed: Vec<&Value> = tests.iter().filter(|t| status_of(t) == "passed").collect();
@@ -235,9 +242,18 @@ fn seed_hint(results: &Value, record: &Value) -> String {
     )
 }
 
-/// One check not passed, in full. `prefix` keeps the ids of its figure apart from the
-/// other figures of the page.
-fn check_in_full(test: &Value, prefix: &str, figure: &impl Fn(&str) -> Option<String>) -> String {
+/// A check's message: `extra_data.message`, else the lines of its output after the claim.
+fn message_of(test: &Value) -> String {
+    match str_of(&test["extra_data"], "message") {
+        "" => message_from_output(str_of(test, "output")),
+        message => message.to_string(),
+    }
+}
+
+/// One check not passed, in full, with its `message` (or, if `same_as` names a check above
+/// with the same message, a link to it). `prefix` keeps the ids of its figure apart from
+/// the other figures of the page.
+fn check_in_full(test: &Value, message: &str, same_as: Option<&str>, prefix: &str, figure: &impl Fn(&str) -> Option<String>) -> String {
     let e = &test["extra_data"];
     let (name, status) = (str_of(test, "name"), status_of(test));
     let known = ["failed", "errored", "not implemented"].contains(&status);
@@ -264,12 +280,10 @@ fn check_in_full(test: &Value, prefix: &str, figure: &impl Fn(&str) -> Option<St
         let _ = writeln!(s, "<p><b>Claim:</b> {}</p>", escape(claim));
     }
     let output = str_of(test, "output");
-    let message = match str_of(e, "message") {
-        "" => message_from_output(output),
-        message => message.to_string(),
-    };
-    let (headline, values) = split_message(&message);
-    if !headline.is_empty() {
+    let (headline, values) = split_message(message);
+    if let Some(other) = same_as {
+        let _ = writeln!(s, "<p><b>What happened:</b> the same as for <a href=\"#check-{}\"><code>{}</code></a>.</p>", url_segment(other), escape(other));
+    } else if !headline.is_empty() {
         let _ = writeln!(s, "<p><b>What happened:</b></p>\n<pre class=\"message\">{}</pre>", escape(&headline));
     }
     if let Some((expected, obtained)) = values {
@@ -419,7 +433,7 @@ fn summary_page(summary: &Value, records: &[Value]) -> String {
                 class_of(status),
                 escape(status),
                 escape(str_of(reason, "message")),
-                checks.join("<br>")
+                checks.join(" ")
             );
         }
         body.push_str("</table>\n");
@@ -535,6 +549,17 @@ mod tests {
         }
         let page = summary_page(&json!({ "checks": [{}], "distribution": [{}] }), &[json!({ "id": "../x" }), json!({})]);
         assert!(page.contains("<h2 id=\"students\">Students</h2>") && !page.contains("href=\"..%2Fx"), "{page}");
+    }
+
+    #[test]
+    fn a_long_message_is_shown_once_per_group() {
+        let errors = "the hand-in does not compile; the compiler's first errors:\nerror: expected `;`\n --> src/lib.rs:3:1\n  |";
+        let test = |name: &str| json!({ "name": name, "extra_data": { "status": "errored", "message": errors } });
+        let results = Ok(json!({ "tests": [test("a"), test("b"), { "name": "c", "extra_data": { "status": "errored", "message": "short" } }, { "name": "d", "extra_data": { "status": "errored", "message": "short" } }] }));
+        let page = feedback_page(&json!({ "id": "x" }), &results, |_| None);
+        assert_eq!(page.matches("error: expected `;`").count(), 1, "{page}");
+        assert!(page.contains("the same as for <a href=\"#check-a\"><code>a</code></a>"));
+        assert_eq!(page.matches("<pre class=\"message\">short</pre>").count(), 2);
     }
 
     #[test]

@@ -29,7 +29,9 @@ fn graded() -> &'static (PathBuf, PathBuf) {
         common::oracle(&class, "olivia");
         common::hanging(&class, "hugo");
         std::fs::create_dir_all(class.join("mallory")).unwrap();
-        let command = format!("printf '%s\\n' '{MALLORY_STDERR}' >&2; exit 3");
+        // The pauses keep the stderr line within the first request's reply time: written
+        // at once, or just before the exit, a loaded machine can report the exit without it.
+        let command = format!("sleep 1; printf '%s\\n' '{MALLORY_STDERR}' >&2; sleep 1; exit 3");
         std::fs::write(class.join("mallory/submission.toml"), format!("command = {command:?}\nstudent_id = {MALLORY:?}\nlanguage = {MALLORY_LANGUAGE:?}\n")).unwrap();
         let run = common::run(&["grade-class", &class.display().to_string(), "--out", &out.display().to_string(), "--jobs", "2", "--timeout", "5"], &[]);
         assert!(run.status.success(), "grade-class failed:\n{}", String::from_utf8_lossy(&run.stderr));
@@ -113,7 +115,8 @@ fn the_pages_show_totals_checks_and_failures_with_every_text_escaped() {
             assert!(section.contains(&escaped(e["claim"].as_str().unwrap())), "{id}: {name}'s claim");
             let message = e["message"].as_str().unwrap();
             let headline = message.split("\n got:\n").next().unwrap();
-            assert!(section.contains(&escaped(headline.split("; all: ").next().unwrap())), "{id}: {name}'s message");
+            let same_as_above = section.contains("<b>What happened:</b> the same as for <a href=\"#check-");
+            assert!(same_as_above || section.contains(&escaped(headline.split("; all: ").next().unwrap())), "{id}: {name}'s message");
             if message.contains("\n got:\n") {
                 assert!(section.contains("<table class=\"diff\"><tr><th>Expected</th><th>Obtained from the submission</th></tr>"), "{id}: {name} has no expected against obtained");
             }
