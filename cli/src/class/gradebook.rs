@@ -44,6 +44,10 @@ fn message_kind(message: &str) -> String {
     let mut in_number = false;
     for c in message.chars() {
         let digit = c.is_ascii_digit() || (in_number && (c == '.' || c == 'e' || c == '-'));
+        // A sign belongs to its number: `-0.25` and `7` are one kind.
+        if c.is_ascii_digit() && !in_number && kind.ends_with('-') {
+            kind.pop();
+        }
         if digit && !in_number {
             kind.push('#');
         }
@@ -63,7 +67,8 @@ fn csv_field(s: &str) -> String {
     }
 }
 
-/// Writes `grades.csv` and `summary.json` into `out`.
+/// Writes `grades.csv`, `summary.json` and the pages (`summary.html`, each student's
+/// `feedback.html`, [`super::html`]) into `out`.
 pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), String> {
     let checks: Vec<&'static str> = properties::grade::registry().iter().map(|c| c.name).collect();
     let students: Vec<(&Record, BTreeMap<String, (String, f64, String)>)> =

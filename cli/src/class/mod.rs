@@ -8,7 +8,8 @@
 //! compile gets 0, with the compiler's first errors as the message of every check. A
 //! re-run skips a hand-in whose files, harness version and seed are unchanged (its
 //! `record.json` says so) unless `--force`; an interrupted run resumes where it stopped.
-//! [`gradebook`] then writes `grades.csv` and `summary.json` for the class.
+//! [`gradebook`] then writes `grades.csv`, `summary.json` and `summary.html` for the class,
+//! and a feedback page per student ([`html`]).
 
 pub mod gradebook;
 pub mod handin;

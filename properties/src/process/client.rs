@@ -389,13 +389,16 @@ impl ProcessSubmission {
         Err(fault)
     }
 
-    /// The running child and the stderr mark of a call, the child started if need be.
+    /// The running child and the stderr mark of a call, the child started if need be. The
+    /// first call to a child just started owns its stderr from the start: what it wrote
+    /// while starting (a crash, an import error) may have been read before the call.
     fn ready(&self, state: &mut State) -> Result<StderrMark, String> {
-        if state.running.is_none() {
+        let fresh = state.running.is_none();
+        if fresh {
             state.running = Some(self.start()?);
         }
         let log = state.running.as_ref().expect("just started").stderr.clone();
-        let mark = log.lock().unwrap_or_else(|p| p.into_inner()).count;
+        let mark = if fresh { 0 } else { log.lock().unwrap_or_else(|p| p.into_inner()).count };
         Ok(StderrMark { log, mark })
     }
 
