@@ -3,7 +3,9 @@
 //! - `grades.csv`: student, language, outcome, total, maximum, then the points of each
 //!   check (columns in the registry's order);
 //! - `summary.json`: the pass rate per check, the most common failure reasons grouped by
-//!   message kind, the score distribution (ten bins of the percentage), and the timings.
+//!   status and message kind (numbers masked; most students first, with the number of check
+//!   results and the checks), the score distribution (ten bins of the percentage), and the
+//!   timings.
 
 use super::Record;
 use serde_json::{json, Value};
@@ -42,6 +44,10 @@ fn message_kind(message: &str) -> String {
     let mut in_number = false;
     for c in message.chars() {
         let digit = c.is_ascii_digit() || (in_number && (c == '.' || c == 'e' || c == '-'));
+        // A sign belongs to its number: `-0.25` and `7` are one kind.
+        if c.is_ascii_digit() && !in_number && kind.ends_with('-') {
+            kind.pop();
+        }
         if digit && !in_number {
             kind.push('#');
         }
@@ -61,7 +67,8 @@ fn csv_field(s: &str) -> String {
     }
 }
 
-/// Writes `grades.csv` and `summary.json` into `out`.
+/// Writes `grades.csv`, `summary.json` and the pages (`summary.html`, each student's
+/// `feedback.html`, [`super::html`]) into `out`.
 pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), String> {
     let checks: Vec<&'static str> = properties::grade::registry().iter().map(|c| c.name).collect();
     let students: Vec<(&Record, BTreeMap<String, (String, f64, String)>)> =
@@ -86,21 +93,32 @@ pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), St
             json!({ "check": c, "pass_rate": passed as f64 / n, "counts": counts })
         })
         .collect();
-    let mut reasons: BTreeMap<(String, String), (usize, Vec<String>)> = BTreeMap::new();
-    for (_, tests) in &students {
+    // A reason's students, and the checks it failed (a hand-in that does not compile is
+    // one student, however many checks it errs).
+    #[derive(Default)]
+    struct Reason {
+        count: usize,
+        students: std::collections::BTreeSet<String>,
+        checks: std::collections::BTreeSet<String>,
+    }
+    let mut reasons: BTreeMap<(String, String), Reason> = BTreeMap::new();
+    for (record, tests) in &students {
         for (check, (status, _, message)) in tests {
             if status != "passed" {
-                let entry = reasons.entry((status.clone(), message_kind(message))).or_default();
-                entry.0 += 1;
-                if !entry.1.contains(check) {
-                    entry.1.push(check.clone());
-                }
+                let reason = reasons.entry((status.clone(), message_kind(message))).or_default();
+                reason.count += 1;
+                reason.students.insert(record.id.clone());
+                reason.checks.insert(check.clone());
             }
         }
     }
-    let mut reasons: Vec<((String, String), (usize, Vec<String>))> = reasons.into_iter().collect();
-    reasons.sort_by(|a, b| b.1 .0.cmp(&a.1 .0).then_with(|| a.0.cmp(&b.0)));
-    let reasons: Vec<Value> = reasons.iter().take(20).map(|((status, kind), (count, checks))| json!({ "status": status, "message": kind, "count": count, "checks": checks })).collect();
+    let mut reasons: Vec<((String, String), Reason)> = reasons.into_iter().collect();
+    reasons.sort_by(|a, b| (b.1.students.len(), b.1.count).cmp(&(a.1.students.len(), a.1.count)).then_with(|| a.0.cmp(&b.0)));
+    let reasons: Vec<Value> = reasons
+        .iter()
+        .take(20)
+        .map(|((status, kind), r)| json!({ "status": status, "message": kind, "students": r.students.len(), "count": r.count, "checks": r.checks }))
+        .collect();
     let mut bins = [0usize; 10];
     for r in records {
         let percent = if r.max_score > 0.0 { 100.0 * r.score / r.max_score } else { 0.0 };
@@ -122,16 +140,19 @@ pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), St
         "failure_reasons": reasons,
         "records": records,
     });
-    std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&summary).expect("JSON serialises")).map_err(|e| format!("cannot write summary.json: {e}"))
+    std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&summary).expect("JSON serialises")).map_err(|e| format!("cannot write summary.json: {e}"))?;
+    super::html::write(out)
 }
 
 /// The run as a table: one line per student and the total wall time.
 pub fn table(records: &[Record], wall_seconds: f64, jobs: usize) -> String {
-    let width = records.iter().map(|r| r.id.len()).max().unwrap_or(7).max(7);
-    let mut s = format!("{:<width$}  {:<10} {:<12} {:>13} {:>9} {:>9}\n", "student", "language", "outcome", "score", "build", "grading");
+    let width = |f: fn(&Record) -> usize, title: &str| records.iter().map(f).max().unwrap_or(0).max(title.len());
+    let (id, language, outcome) = (width(|r| r.id.chars().count(), "student"), width(|r| r.language.chars().count(), "language"), width(|r| r.outcome.len(), "outcome"));
+    let mut s = format!("{:<id$}  {:<language$}  {:<outcome$}  {:>13}  {:>8}  {:>8}\n", "student", "language", "outcome", "score", "build", "grading");
     for r in records {
         let build = r.build_seconds.map_or("-".to_string(), |b| format!("{b:.1} s"));
-        s.push_str(&format!("{:<width$}  {:<10} {:<12} {:>6.1} / {:<5.1} {:>9} {:>7.1} s\n", r.id, r.language, r.outcome, r.score, r.max_score, build, r.grade_seconds));
+        let score = format!("{:.1} / {:.1}", r.score, r.max_score);
+        s.push_str(&format!("{:<id$}  {:<language$}  {:<outcome$}  {score:>13}  {build:>8}  {:>6.1} s\n", r.id, r.language, r.outcome, r.grade_seconds));
     }
     s.push_str(&format!("{} hand-ins graded in {wall_seconds:.1} s of wall time with {jobs} jobs\n", records.len()));
     s

@@ -327,6 +327,7 @@ pub fn outcome(record: &Record, options: &GradingOptions) -> String {
     match record.outcome.as_str() {
         "errored" => "errored (the program never answered)".into(),
         "build failed" => "build failed (it does not compile)".into(),
+        "harness error" => "harness error (the autograder could not run the grading)".into(),
         "timed out" => format!("timed out (the hand-in budget of {} s ran out; the checks not run score 0)", options.handin_budget),
         other => other.into(),
     }

@@ -29,7 +29,8 @@
 //! ```
 //!
 //! The results: a hand-in that cannot be graded at all — none, of no known kind, one that
-//! does not compile, or a program that never answered — is `gradable: false` with the reason
+//! does not compile, a program that never answered, or one the harness could not grade —
+//! is `gradable: false` with the reason
 //! in `message` and `format_errors` (the docs' own examples: "a syntax error", "the input
 //! was missing, invalid, or formatted incorrectly"; the student loses no attempt). Otherwise
 //! `score` is the points earned over the points available, and `tests` has one entry per
@@ -219,9 +220,9 @@ fn grade_job(grade: &Path, job: &Job) -> (Value, String) {
 /// writes): see the module's doc.
 fn results(gs: &Value, record: &Record, figures: &Path, head: &str) -> Value {
     let tests = gs["tests"].as_array().cloned().unwrap_or_default();
-    if record.outcome == "build failed" || record.outcome == "errored" {
-        // Every check errored with the same reason: the compiler's errors, or why the
-        // program never answered.
+    if ["build failed", "errored", "harness error"].contains(&record.outcome.as_str()) {
+        // Every check errored with the same reason: the compiler's errors, why the program
+        // never answered, or why the harness could not run the grading.
         let why = tests.first().and_then(|t| t["extra_data"]["message"].as_str()).unwrap_or("the hand-in could not be run").to_string();
         let message = format!("{head} The hand-in could not be graded: {why}");
         return json!({ "gradable": false, "message": message, "format_errors": [why] });

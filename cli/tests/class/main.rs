@@ -7,4 +7,5 @@
 mod schema;
 mod common;
 mod mixed;
+mod pages;
 mod platforms;
