@@ -15,7 +15,8 @@
 //! The zip:
 //!
 //! ```text
-//! setup.sh           installs python3 (and, for a source bundle, Rust) and builds midterm
+//! setup.sh           installs python3 (and, for a source bundle, Rust), builds midterm and
+//!                    warms the Rust runners' target folder (`midterm autograder warm`)
 //! run_autograder     `midterm autograder run gradescope` with the bundle's grading options
 //! points.toml        points and visibility of every check
 //! README.md          how the bundle was made
@@ -46,11 +47,11 @@ pub struct BundleArgs {
 pub fn bundle(args: BundleArgs) -> Result<String, String> {
     let o = &args.options;
     let version = env!("CARGO_PKG_VERSION");
-    let values = [("VERSION", version), ("MODE", o.mode()), ("RUST_TOOLCHAIN", o.rust_toolchain.as_str())];
     let run_args = o.run_arguments()?;
+    let values = [("VERSION", version), ("MODE", o.mode()), ("RUST_TOOLCHAIN", o.rust_toolchain.as_str()), ("GRADING_ARGS", &run_args)];
     let mut files = vec![
         File::script("setup.sh", &super::render("setup.sh", SETUP, &values)),
-        File::script("run_autograder", &super::render("run_autograder", RUN_AUTOGRADER, &[values[0], values[1], ("GRADING_ARGS", &run_args)])),
+        File::script("run_autograder", &super::render("run_autograder", RUN_AUTOGRADER, &values)),
         File::text("points.toml", &o.points_text()?),
     ];
     let contents = match &o.binary {

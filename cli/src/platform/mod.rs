@@ -5,6 +5,7 @@
 //! midterm autograder gradescope --out autograder.zip [--binary PATH] [GRADING OPTIONS]
 //! midterm autograder prairielearn --out DIR --image IMAGE [--binary PATH] [GRADING OPTIONS]
 //! midterm autograder run gradescope|prairielearn [--root ROOT] [GRADING OPTIONS]
+//! midterm autograder warm [GRADING OPTIONS]
 //! ```
 //!
 //! The first two write a bundle for the platform ([`gradescope`], [`prairielearn`]): shell
@@ -14,6 +15,10 @@
 //! harness) or, with `--binary`, a prebuilt `midterm` (programs only: no Rust crates). The
 //! grading options given (`--timeout`, `--handin-budget`, `--target-dir`,
 //! `--cargo-profile`) are written into the scripts.
+//!
+//! `warm` is what setup.sh and the image's build run last: it builds and grades the
+//! harness's example crate as a Rust hand-in, so that the runners' shared target folder
+//! holds the harness and its dependencies and a Rust submission compiles only its crate.
 //!
 //! `run` is what those scripts call in the platform's container: it finds the hand-in in
 //! the platform's submission folder ([`find_handin`]), grades it with [`class::Grader`]
@@ -56,6 +61,14 @@ enum AutograderCommand {
     /// Dockerfile and sources (or a prebuilt binary).
     #[command(mut_arg("handin_budget", |a| a.default_value(DEFAULT_BUDGET)), mut_arg("target_dir", |a| a.help(TARGET_HELP)))]
     Prairielearn(prairielearn::BundleArgs),
+    /// Grade the harness's example crate once as a Rust hand-in (what setup.sh and the
+    /// image's build run), so that the runners' target folder holds the harness and its
+    /// dependencies as runners build them: each submission then compiles only its own crate.
+    #[command(mut_arg("target_dir", |a| a.help(TARGET_HELP)))]
+    Warm {
+        #[command(flatten)]
+        grading: GradingOptions,
+    },
     /// Grade the hand-in of a platform's container into the platform's results file (what
     /// the bundles' scripts run).
     #[command(mut_arg("target_dir", |a| a.help(TARGET_HELP)))]
@@ -90,6 +103,7 @@ pub fn command(args: AutograderArgs) -> Result<String, String> {
     match args.command {
         AutograderCommand::Gradescope(args) => gradescope::bundle(args),
         AutograderCommand::Prairielearn(args) => prairielearn::bundle(args),
+        AutograderCommand::Warm { grading } => warm(grading),
         AutograderCommand::Run { platform: Platform::Gradescope, root, grading } => gradescope::run(&root, grading),
         AutograderCommand::Run { platform: Platform::Prairielearn, root, grading } => prairielearn::run(&root, grading),
     }
@@ -229,6 +243,34 @@ impl Job {
         let _ = std::fs::remove_dir_all(&dir);
         let record = self.grader.grade(handin, &dir, true)?;
         Ok((record, dir))
+    }
+}
+
+/// `midterm autograder warm`: the example crate of the harness's sources, as a student
+/// hands it in (depending on `midterm-harness = "0.1"`), built into a runner and graded.
+/// The runners' target folder is not warmed by building `midterm` itself: the runner's
+/// dependency graph unifies other features (a build of midterm-cli after a runner's
+/// recompiles faer and serde), so a runner must be built once.
+fn warm(options: GradingOptions) -> Result<String, String> {
+    let example = crate::class::harness_root().join("example-submission");
+    let dir = std::env::temp_dir().join(format!("midterm-warm-{}", std::process::id()));
+    let krate = dir.join("example");
+    let copy = |from: &str, to: &str| std::fs::create_dir_all(krate.join(to).parent().expect("a file in a folder")).and_then(|()| std::fs::copy(example.join(from), krate.join(to)).map(drop)).map_err(|e| format!("cannot copy the example crate from {}: {e}", example.display()));
+    copy("src/lib.rs", "src/lib.rs")?;
+    copy("tests/grade.rs", "tests/grade.rs")?;
+    let manifest = "[package]\nname = \"example-submission\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\n[dependencies]\nmidterm-harness = \"0.1\"\n";
+    std::fs::write(krate.join("Cargo.toml"), manifest).map_err(|e| format!("cannot write {}: {e}", krate.display()))?;
+    let graded = Job::new(options, &dir.join("work")).and_then(|job| {
+        let mut handin = handin::read(&krate)?;
+        handin.id = "warm-up".into();
+        job.grade(&handin)
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+    let (record, _) = graded?;
+    let line = format!("the example crate: {} in {:.1} s of build, {:.1} / {:.1}", record.outcome, record.build_seconds.unwrap_or(0.0), record.score, record.max_score);
+    match record.outcome.as_str() {
+        "graded" | "timed out" => Ok(format!("warmed the runners' target folder: {line}")),
+        _ => Err(format!("the warm-up failed: {line}; the Rust toolchain or the harness's sources are not usable here")),
     }
 }
 

@@ -336,6 +336,11 @@ fn gradescope_bundle_grades_rust_hand_ins() {
     let build = common::rust_build_args();
     let options: Vec<&str> = FAST.iter().copied().chain(build.iter().map(String::as_str)).collect();
     let gs = Gradescope::build("rust", &options);
+    // What setup.sh runs last in a source bundle: the example crate built and graded.
+    let mut warm = vec!["autograder", "warm"];
+    warm.extend(options.iter().copied());
+    let done = common::run(&warm, &[]);
+    assert!(done.status.success() && String::from_utf8_lossy(&done.stdout).contains("warmed the runners' target folder: the example crate: graded"), "{}{}", String::from_utf8_lossy(&done.stdout), String::from_utf8_lossy(&done.stderr));
     gs.submission(&[31]);
     std::fs::remove_dir_all(gs.autograder().join("submission")).unwrap();
     common::rust_crate(&gs.autograder(), "submission", |lib| lib);

@@ -10,8 +10,9 @@
 # installs python3, a C toolchain and, unless cargo is already there, Rust with rustup
 # (toolchain {{RUST_TOOLCHAIN}}, minimal profile, in /usr/local/rustup and /usr/local/cargo), then
 # builds `midterm` in release. Its target folder, harness/target, is also where the runners
-# of Rust hand-ins are built, so faer, proptest and the harness compile once, here, and a
-# Rust submission costs only its own crate. Expect the build to take 10 to 20 minutes.
+# of Rust hand-ins are built: `midterm autograder warm` builds the example crate's runner
+# there, so faer, proptest and the harness compile once, here, and a Rust submission costs
+# only its own crate. Expect the build to take 10 to 20 minutes.
 #
 # A binary bundle (`--binary PATH`) carries a prebuilt `midterm` in bin/: only python3 is
 # installed. It grades programs (Python, any program with a submission.toml) but not Rust
@@ -50,5 +51,8 @@ else
     cargo build --release --locked -p midterm-cli --target-dir "$SOURCE/harness/target"
     mkdir -p "$SOURCE/bin"
     ln -sf ../harness/target/release/midterm "$SOURCE/bin/midterm"
+    # Build (and grade, quickly) the example crate as a Rust hand-in once: a runner's
+    # dependencies, compiled here, are what every Rust submission's runner reuses.
+    MIDTERM_CASE_SCALE=0.05 "$SOURCE/bin/midterm" autograder warm --points "$SOURCE/points.toml" {{GRADING_ARGS}}
 fi
 "$SOURCE/bin/midterm" --version

@@ -8,7 +8,9 @@
 #
 # It holds python3, Rust ({{RUST_IMAGE}}), the harness's sources in /opt/midterm/harness and
 # `midterm`, built from them in release. The runners of Rust hand-ins are built into the same
-# target folder, so only the hand-in's own crate compiles while grading, and offline: grading
+# target folder, which `midterm autograder warm` fills with a runner's dependencies (by
+# grading the example crate), so only the hand-in's own crate compiles while grading, and
+# offline: grading
 # containers have no network unless info.json enables it ("enableNetworking"), so a hand-in
 # may use the harness's dependencies (faer, proptest, ...) but no other crate.
 FROM {{RUST_IMAGE}}
@@ -19,6 +21,7 @@ COPY harness /opt/midterm/harness
 WORKDIR /opt/midterm/harness
 RUN cargo build --release --locked -p midterm-cli --target-dir /opt/midterm/harness/target \
     && ln -s /opt/midterm/harness/target/release/midterm /usr/local/bin/midterm \
-    && midterm --version
+    && midterm --version \
+    && MIDTERM_CASE_SCALE=0.05 midterm autograder warm --points /opt/midterm/harness/fixtures/points.toml {{GRADING_ARGS}}
 ENV CARGO_NET_OFFLINE=true
 WORKDIR /grade
