@@ -6,10 +6,12 @@
 //! midterm grade-class DIR --out OUT [--jobs N] [--force]   # a folder of hand-ins → a gradebook
 //! midterm exam ex1|ex2|ex3|ex4 [--fixture F] [--json] [--variant N] [--svg FILE]
 //! midterm serve [--submission S | --mutant M]   # over the process protocol (JSON-RPC 2.0 lines)
+//! midterm answers check FILE [--json]    # an answer file of formulas (Exercises 2 and 4)
 //! midterm eval < input.json        # M, c, g, τ, J, S, Ṁ of a robot at states (oracle::eval)
 //! ```
 
 use clap::{Parser, Subcommand};
+mod answers;
 mod class;
 mod exam;
 mod grade;
@@ -58,6 +60,8 @@ enum Command {
     /// (`{"robot": …, "states": […]}`), one on stdout (`{"results": […], "warnings": […]}`);
     /// see `oracle::eval` for the schema.
     Eval,
+    /// Grade an answer file of formulas (Exercises 2 and 4) against the oracle.
+    Answers(answers::AnswersArgs),
 }
 
 fn run(cli: Cli) -> Result<String, String> {
@@ -65,6 +69,7 @@ fn run(cli: Cli) -> Result<String, String> {
     match cli.command {
         None => grade::grade(grade::GradeArgs::default()),
         Some(Command::Eval) => eval(),
+        Some(Command::Answers(args)) => answers::command(args),
         Some(Command::Serve(args)) => serve::command(args),
         Some(Command::Grade(args)) => grade::grade(args),
         Some(Command::GradeClass(args)) => class::grade_class(args),

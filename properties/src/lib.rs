@@ -59,6 +59,7 @@
 
 #![deny(missing_docs)]
 
+pub mod answers;
 pub mod compare;
 pub mod config;
 pub mod contract;

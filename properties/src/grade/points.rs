@@ -71,7 +71,9 @@ impl Points {
         let error = |why: String| HarnessError::Points { file: what.to_string(), why };
         let file: File = toml::from_str(text).map_err(|e| error(e.to_string()))?;
         let checks = super::registry();
-        let names: Vec<&str> = checks.iter().map(|c| c.name).collect();
+        // The code checks, and the deliverables of an answer file (`crate::answers`).
+        let mut names: Vec<&str> = checks.iter().map(|c| c.name).collect();
+        names.extend(crate::answers::deliverable_names());
         let mut entries = BTreeMap::new();
         for (name, e) in file.checks {
             if !names.contains(&name.as_str()) {
