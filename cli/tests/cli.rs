@@ -512,3 +512,41 @@ fn ex2_and_ex4_answers_printed_with_exit_0_satisfy_their_equations_at_extreme_ma
     }
     assert!(solved >= 40, "only {solved} extreme cases solved");
 }
+
+/// `midterm answers check` grades the bundled answer files of formulas: correct.toml
+/// scores 100 %, student.toml partial credit with the feedback of each wrong deliverable;
+/// `--json` has one object per deliverable; `--results` writes Gradescope's file; a
+/// missing file and an unknown key are clear errors (exit code 2).
+#[test]
+fn answers_check_grades_the_bundled_answer_files() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/answers/");
+    let out = midterm(&["answers", "check", &format!("{root}correct.toml")]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("score 23.0 / 23.0 (100 %)") && text.contains("ex2_answer_equilibria"), "{text}");
+
+    let results = std::env::temp_dir().join(format!("midterm-answers-results-{}.json", std::process::id()));
+    let out = midterm(&["answers", "check", &format!("{root}student.toml"), "--json", "--results", results.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(v["score"], 8.0);
+    assert_eq!(v["max_score"], 23.0);
+    let d = v["deliverables"].as_array().expect("deliverables");
+    assert_eq!(d.len(), 11);
+    let g = d.iter().find(|x| x["name"] == "ex2_answer_g").expect("g");
+    assert_eq!(g["status"], "failed");
+    assert!(g["feedback"].as_str().unwrap().contains("should be a term in sin q1 cos q2"), "{g}");
+    let gs: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&results).expect("results.json")).expect("JSON");
+    let _ = std::fs::remove_file(&results);
+    assert_eq!(gs["score"], 8.0);
+    assert_eq!(gs["tests"].as_array().map(|t| t.len()), Some(11));
+
+    let out = midterm(&["answers", "check", "/no/such/answers.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("answer file /no/such/answers.toml"));
+    let bad = fixture("[ex2]\nMass = [[\"a1\"]]\n");
+    let out = midterm(&["answers", "check", bad.0.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("line 2") && err.contains("Mass"), "{err}");
+}
