@@ -423,3 +423,20 @@ fn points_file_and_missing_deliverables() {
     assert_eq!(c.status, Status::NotImplemented);
     assert!(Points::parse("p", "[checks.ex2_answer_Q]\npoints = 1\n").is_err());
 }
+
+/// The grading does not depend on luck: at 60 seeds the correct file scores 100 % and the
+/// student file 8 of 23 (the boundary cases of the random parameters, such as
+/// |a5| = |a4|, are not test points).
+#[test]
+fn the_bundled_files_score_the_same_at_many_seeds() {
+    let points = Points::default_file().expect("points");
+    let correct = AnswerFile::read(&bundled("correct.toml")).expect("parses");
+    let student = AnswerFile::read(&bundled("student.toml")).expect("parses");
+    for seed in 0..60u64 {
+        let seed = Seed::number(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15));
+        let r = report(&correct, &seed, &points);
+        assert_eq!(r.score(), 23.0, "seed {}: {}", seed.value, r.to_table());
+        let r = report(&student, &seed, &points);
+        assert_eq!(r.score(), 8.0, "seed {}: {}", seed.value, r.to_table());
+    }
+}

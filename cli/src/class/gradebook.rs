@@ -1,7 +1,8 @@
 //! The class's outputs, from each student's `results.json` (Gradescope's format, as
 //! `midterm grade --results` writes it):
 //! - `grades.csv`: student, language, outcome, total, maximum, then the points of each
-//!   check (columns in the registry's order);
+//!   check (columns in the registry's order; then the deliverables of answer files, if
+//!   the class has any);
 //! - `summary.json`: the pass rate per check, the most common failure reasons grouped by
 //!   message kind, the score distribution (ten bins of the percentage), and the timings.
 
@@ -63,9 +64,14 @@ fn csv_field(s: &str) -> String {
 
 /// Writes `grades.csv` and `summary.json` into `out`.
 pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), String> {
-    let checks: Vec<&'static str> = properties::grade::registry().iter().map(|c| c.name).collect();
+    let mut checks: Vec<&'static str> = properties::grade::registry().iter().map(|c| c.name).collect();
     let students: Vec<(&Record, BTreeMap<String, (String, f64, String)>)> =
         records.iter().map(|r| read_results(&out.join(&r.id).join("results.json")).map(|v| (r, tests_of(&v)))).collect::<Result<_, _>>()?;
+    // Answer files (`properties::answers`) in the class: their deliverables' columns after the checks.
+    let answers = properties::answers::deliverable_names();
+    if students.iter().any(|(_, t)| answers.iter().any(|a| t.contains_key(*a))) {
+        checks.extend(answers);
+    }
 
     let mut csv = format!("student,language,outcome,total,max,{}\n", checks.join(","));
     for (r, tests) in &students {

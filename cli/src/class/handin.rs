@@ -6,7 +6,9 @@
 //!   without `command`, `rust_type` and `contracts` override what `tests/*.rs` says;
 //! - a folder with a `Cargo.toml`: a Rust crate implementing the contract; its type and
 //!   contracts are read from its `properties::grade!(TYPE, only: [...])` line;
-//! - a `.py` file, or a folder with a `main.py`: a Python program (`python3`).
+//! - a `.py` file, or a folder with a `main.py`: a Python program (`python3`);
+//! - a `.toml` file, or a folder with an `answers.toml`: an answer file of formulas,
+//!   graded in process as `midterm answers check` does (`properties::answers`).
 //!
 //! The student id is the manifest's `student_id`, else the entry's name (a `.py` file
 //! without its extension).
@@ -37,6 +39,8 @@ pub enum Kind {
     Rust { package: String, library: String, submission: String, contracts: Vec<String> },
     /// A program speaking the protocol: its command line and its language.
     Program { command: String, language: String },
+    /// An answer file of formulas (Exercises 2 and 4).
+    Answers { file: PathBuf },
 }
 
 /// One hand-in of the class.
@@ -86,8 +90,12 @@ pub fn read(path: &Path) -> Result<Handin, String> {
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
     let abs = std::path::absolute(path).map_err(|e| format!("{}: {e}", path.display()))?;
     if abs.is_file() {
+        if let Some(stem) = name.strip_suffix(".toml") {
+            let folder = abs.parent().unwrap_or(Path::new("/")).to_path_buf();
+            return Ok(Handin { id: stem.to_string(), entry: abs.clone(), folder, kind: Kind::Answers { file: abs } });
+        }
         let Some(stem) = name.strip_suffix(".py") else {
-            return Err(format!("{}: a hand-in is a folder (a crate, a program with submission.toml, a folder with main.py) or a .py file", path.display()));
+            return Err(format!("{}: a hand-in is a folder (a crate, a program with submission.toml, a folder with main.py or answers.toml), a .py file or a .toml answer file", path.display()));
         };
         let folder = abs.parent().unwrap_or(Path::new("/")).to_path_buf();
         let command = format!("python3 {}", shell_quote(&abs));
@@ -105,8 +113,10 @@ pub fn read(path: &Path) -> Result<Handin, String> {
         rust_kind(&abs, &manifest)?
     } else if abs.join("main.py").is_file() {
         Kind::Program { command: format!("python3 {}", shell_quote(&abs.join("main.py"))), language: "python".into() }
+    } else if abs.join("answers.toml").is_file() {
+        Kind::Answers { file: abs.join("answers.toml") }
     } else {
-        return Err(format!("{}: not a hand-in (no submission.toml with a command, no Cargo.toml, no main.py)", path.display()));
+        return Err(format!("{}: not a hand-in (no submission.toml with a command, no Cargo.toml, no main.py, no answers.toml)", path.display()));
     };
     Ok(Handin { id, entry: abs.clone(), folder: abs, kind })
 }

@@ -149,6 +149,7 @@ impl Grader {
         }
         let (language, built) = match &handin.kind {
             Kind::Program { command, language } => (language.clone(), Ok((command.clone(), None))),
+            Kind::Answers { .. } => ("answers".to_string(), Ok((String::new(), None))),
             Kind::Rust { package, library, submission, contracts } => {
                 let _one_at_a_time = self.building.lock().unwrap_or_else(|p| p.into_inner());
                 let built = self.toolchain.build(&handin.id, &handin.folder, package, library, submission, contracts);
@@ -164,8 +165,11 @@ impl Grader {
                 let start = Instant::now();
                 // The harness failing to grade one hand-in (it cannot start itself) is
                 // that hand-in's error, said in its results; the class goes on.
-                let (outcome, results) = self
-                    .run(handin, &command, &seed, dir)
+                let graded = match &handin.kind {
+                    Kind::Answers { file } => self.answers(file, &seed, dir),
+                    _ => self.run(handin, &command, &seed, dir),
+                };
+                let (outcome, results) = graded
                     .unwrap_or_else(|why| ("harness error", self.everything_errored(&seed, &format!("the harness could not grade this hand-in: {why}")).to_gradescope()));
                 (outcome, results, build_seconds, start.elapsed().as_secs_f64())
             }
@@ -198,6 +202,17 @@ impl Grader {
             .map(|check| CheckResult::new(check, Verdict::Errored { message: why.to_string(), calls: Vec::new() }, Duration::ZERO, &self.points))
             .collect();
         Report { seed: seed.clone(), results, incomplete: None }
+    }
+
+    /// An answer file, graded in process (`properties::answers`, milliseconds): its report
+    /// into `report.txt`; a file that is not an answer file errors every deliverable.
+    fn answers(&self, file: &Path, seed: &Seed, dir: &Path) -> Result<(&'static str, serde_json::Value), String> {
+        let (outcome, report) = match properties::answers::file::AnswerFile::read(file) {
+            Ok(answers) => ("graded", properties::answers::report(&answers, seed, &self.points)),
+            Err(e) => ("errored", properties::answers::errored_report(seed, &self.points, &e.to_string())),
+        };
+        write_atomically(&dir.join("report.txt"), &report.to_table())?;
+        Ok((outcome, report.to_gradescope()))
     }
 
     /// `midterm grade --cmd COMMAND` in the hand-in's folder, within the hand-in budget:

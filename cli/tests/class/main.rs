@@ -6,4 +6,5 @@
 #[path = "../../../properties/tests/common/schema.rs"]
 mod schema;
 mod common;
+mod answers;
 mod mixed;

@@ -636,6 +636,11 @@ pub fn equilibria(file: &AnswerFile, ctx: &Context, s: &mut Sampler) -> Outcome 
             }
             let p = s.parameters();
             let a = closed_form::coefficients(&p);
+            // On the boundary |a5| = |a4| (the strategy's grid reaches it) the families
+            // merge and round-off decides whether acos(±1 ± ε) exists: not a test point.
+            if (a[4].abs() - a[3].abs()).abs() <= 1e-9 * a[3].abs().max(a[4].abs()) {
+                continue;
+            }
             let exists = a[4].abs() <= a[3].abs();
             if attempt >= SAMPLES && ((exists && inside >= 4) || (!exists && outside >= 4)) {
                 continue;

@@ -145,6 +145,30 @@ pub fn report(file: &AnswerFile, seed: &Seed, points: &Points) -> Report {
     Report { seed: seed.clone(), results, incomplete: None }
 }
 
+/// A report in which every deliverable errored with `why` (an answer file that cannot be
+/// read: class grading says so per deliverable).
+pub fn errored_report(seed: &Seed, points: &Points, why: &str) -> Report {
+    let results = DELIVERABLES
+        .iter()
+        .map(|d| CheckResult {
+            name: d.name,
+            topic: d.topic,
+            claim: d.claim,
+            kind: Kind::Differential,
+            status: Status::Errored,
+            points: 0.0,
+            max_points: points.points(d.name, d.default_points),
+            message: why.to_string(),
+            counterexample: None,
+            calls: Vec::new(),
+            figure: None,
+            duration: Duration::ZERO,
+            visibility: points.visibility(d.name),
+        })
+        .collect();
+    Report { seed: seed.clone(), results, incomplete: None }
+}
+
 /// Reads, parses and grades an answer file with the default points file and `seed`.
 pub fn check_path(path: &std::path::Path, seed: &Seed) -> Result<Report, AnswerError> {
     let file = AnswerFile::read(path)?;

@@ -1,0 +1,31 @@
+//! Answer files of formulas as hand-ins of a class: a `.toml` file entry and a folder with
+//! an `answers.toml`, graded in process with the class's points.
+
+use crate::common::{json, run, scratch, workspace};
+
+/// A class of two answer files — the bundled correct one as `alice.toml`, the bundled
+/// student one as `bob/answers.toml` — and a file that is not an answer file: each gets
+/// its grade (23, 8, 0 errored), grades.csv has the deliverables' columns after the
+/// checks, and each report.txt is the `answers check` table.
+#[test]
+fn answer_files_are_hand_ins_of_a_class() {
+    let dir = scratch("answers");
+    let (class, out) = (dir.join("in"), dir.join("out"));
+    std::fs::create_dir_all(class.join("bob")).unwrap();
+    std::fs::copy(workspace().join("fixtures/answers/correct.toml"), class.join("alice.toml")).unwrap();
+    std::fs::copy(workspace().join("fixtures/answers/student.toml"), class.join("bob/answers.toml")).unwrap();
+    std::fs::write(class.join("carol.toml"), "[ex2]\nMass = 1\n").unwrap();
+    let output = run(&["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "2"], &[]);
+    assert!(output.status.success(), "{}{}", String::from_utf8_lossy(&output.stdout), String::from_utf8_lossy(&output.stderr));
+    let csv = std::fs::read_to_string(out.join("grades.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert!(header.ends_with(&properties::answers::deliverable_names()[..]), "{header:?}");
+    let row = |id: &str| csv.lines().find(|l| l.starts_with(&format!("{id},"))).unwrap_or_else(|| panic!("{id} in {csv}")).split(',').map(str::to_string).collect::<Vec<_>>();
+    assert_eq!(row("alice")[1..5], ["answers", "graded", "23", "23"]);
+    assert_eq!(row("bob")[1..5], ["answers", "graded", "8", "23"]);
+    assert_eq!(row("carol")[1..4], ["answers", "errored", "0"]);
+    let carol = json(&out.join("carol/results.json"));
+    assert!(carol["tests"][0]["output"].as_str().unwrap().contains("Mass"), "{carol}");
+    let report = std::fs::read_to_string(out.join("bob/report.txt")).unwrap();
+    assert!(report.contains("ex2_answer_g") && report.contains("should be a term in sin q1 cos q2"), "{report}");
+}
