@@ -218,7 +218,17 @@ pub fn attribute_terms(d: &[f64], terms: &[(String, Vec<f64>)], envs: &[Vec<f64>
         for (name, col) in &columns {
             if let Some((c, res)) = fit(d, &[tcol, col]) {
                 if good(res) && (c[0] - 1.0).abs() < 1e-6 {
-                    return Some(format!("{what} should be a term in {name} (with coefficient {} at these parameters)", num(-c[1])));
+                    // Is the term itself a monomial with the same coefficient? Then only its
+                    // factors are wrong.
+                    let tn = tcol.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    let same = columns.iter().find_map(|(other, ocol)| {
+                        let (k, r) = fit(tcol, &[ocol])?;
+                        (r <= 1e-9 * tn && (k[0] + c[1]).abs() <= 1e-6 * k[0].abs() && other != name).then(|| other.clone())
+                    });
+                    return Some(match same {
+                        Some(other) => format!("{what} should be a term in {name}, not in {other}: its coefficient ({} at these parameters) is right, its factors are not", num(-c[1])),
+                        None => format!("{what} should be a term in {name} (with coefficient {} at these parameters)", num(-c[1])),
+                    });
                 }
             }
         }
