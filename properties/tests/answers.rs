@@ -440,3 +440,13 @@ fn the_bundled_files_score_the_same_at_many_seeds() {
         assert_eq!(r.score(), 8.0, "seed {}: {}", seed.value, r.to_table());
     }
 }
+
+/// The README's worked feedback is the tool's real output (the student file's g).
+#[test]
+fn the_readme_quotes_real_feedback() {
+    let readme = include_str!("../README.md");
+    let report = check_path(&bundled("student.toml"), &Seed::number(DEFAULT_SEED)).expect("grades");
+    let g = report.results.iter().find(|r| r.name == "ex2_answer_g").expect("g");
+    assert!(readme.contains(&g.message), "the README's worked feedback is out of date; the tool says:\n{}", g.message);
+    assert!(readme.contains(&report.summary()), "the README's table is out of date: {}", report.summary());
+}

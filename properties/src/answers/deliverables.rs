@@ -756,11 +756,12 @@ fn gauss(mut a: Vec<Vec<f64>>) -> Option<Vec<f64>> {
             return None;
         }
         a.swap(c, piv);
-        for i in 0..m {
+        let pivot = a[c].clone();
+        for (i, row) in a.iter_mut().enumerate() {
             if i != c {
-                let f = a[i][c] / a[c][c];
-                for k in c..=m {
-                    a[i][k] -= f * a[c][k];
+                let f = row[c] / pivot[c];
+                for (x, p) in row.iter_mut().zip(&pivot).skip(c) {
+                    *x -= f * p;
                 }
             }
         }
@@ -878,9 +879,9 @@ pub fn ex4_moving(file: &AnswerFile, ctx: &Context, s: &mut Sampler) -> Outcome 
             let at = describe(&env, &["dq1", "dq2", "T1", "T2"]);
             let tau: Vec<f64> = f.iter().map(|fk| fk.value(&env).map_err(|e| format!("{e}, where {at}"))).collect::<Result<_, _>>()?;
             let best = oracle::exam::ex4::fastest_energy_decrease(&c.dq, &c.bounds).map_err(|e| e.to_string())?;
-            for j in 0..2 {
-                if tau[j].abs() > c.bounds[j] * (1.0 + 1e-9) {
-                    return Ok(fail(format!("τ{} = {} exceeds its bound T{} = {} at {at}", j + 1, num4(tau[j]), j + 1, num4(c.bounds[j]))));
+            for (j, (t, b)) in tau.iter().zip(&c.bounds).enumerate() {
+                if t.abs() > b * (1.0 + 1e-9) {
+                    return Ok(fail(format!("τ{} = {} exceeds its bound T{} = {} at {at}", j + 1, num4(*t), j + 1, num4(*b))));
                 }
             }
             let (e, e_best) = (c.dq[0] * tau[0] + c.dq[1] * tau[1], c.dq[0] * best[0] + c.dq[1] * best[1]);

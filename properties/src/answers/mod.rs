@@ -5,7 +5,7 @@
 //! - [`expr`]: the grammar (parsing with columns, bounded size and depth, evaluation on
 //!   dual numbers); [`symbols`]: the symbols and their SI units; [`units`]: the
 //!   dimensional analysis;
-//! - [`file`]: the TOML answer file; [`sample`]: random parameters and states;
+//! - [`mod@file`]: the TOML answer file; [`sample`]: random parameters and states;
 //! - [`deliverables`]: each deliverable's judgement; [`feedback`]: the term at fault.
 //!
 //! The result is a [`crate::grade::Report`] with one [`CheckResult`] per deliverable, its
