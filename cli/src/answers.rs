@@ -57,6 +57,8 @@ pub fn to_json(file: &str, report: &Report) -> serde_json::Value {
 pub fn command(args: AnswersArgs) -> Result<String, String> {
     match args.command {
         AnswersCommand::Check { file, json, results, seed } => {
+            // MIDTERM_TOLERANCE scales every comparison: refused here if invalid, as `grade` does.
+            properties::config::tolerance_factor().map_err(|e| e.to_string())?;
             let seed = match seed {
                 Some(n) => Seed::number(n),
                 None => Seed::from_env().map_err(|e| e.to_string())?,

@@ -11,6 +11,9 @@ use properties::grade::{Points, Status};
 use std::path::Path;
 use std::time::Instant;
 
+#[path = "common/schema.rs"]
+mod schema;
+
 /// The official answers as corrected in docs/discrepancies.md (the MATLAB output's forms),
 /// with the official parametrization a1 … a6.
 const OFFICIAL: &str = r#"
@@ -111,7 +114,8 @@ fn correct_file_scores_full_marks() {
 }
 
 /// fixtures/answers/student.toml — realistic slips and the text's misprints — scores
-/// partial credit (8 of 23), and each wrong deliverable says where it is wrong.
+/// partial credit (8 of 23), each wrong deliverable says where it is wrong, and the report
+/// exports to Gradescope's documented results.json.
 #[test]
 fn student_file_scores_partial_credit_with_feedback() {
     let report = check_path(&bundled("student.toml"), &Seed::number(DEFAULT_SEED)).expect("grades");
@@ -133,10 +137,12 @@ fn student_file_scores_partial_credit_with_feedback() {
         assert!(by(n).message.contains(needle), "{n}: {}", by(n).message);
         assert!(by(n).message.contains("expected") || n.contains("equilibria") || n.contains("ex4") || n.contains("a_Y"), "{n}: a point of difference: {}", by(n).message);
     }
-    // The same report exports to Gradescope as code grading does.
+    // The same report exports to Gradescope as code grading does, in its documented format.
     let gs = report.to_gradescope();
     assert_eq!(gs["tests"].as_array().map(|t| t.len()), Some(11));
     assert_eq!(gs["score"], 8.0);
+    let errors = schema::Schema::load("gradescope-results.schema.json").errors("results", &gs);
+    assert!(errors.is_empty(), "the export is outside Gradescope's format: {errors:?}");
 }
 
 /// D4: the text's `g₁ = a₄g₀ cos q₁ sin q₂ + …` is rejected, naming the term; the MATLAB's
@@ -324,7 +330,7 @@ fn balancing_rejects_incomplete_trivial_and_unphysical_conditions() {
     fails_with(&set(&["g0 = 0"]), "ex2_answer_balancing", &["g0 = 0.0000", "removing gravity is not balancing it"]);
     fails_with(&set(&["m1 = -m2", "rc2x = -l2", "rc1x = 0", "rc1z = 0"]), "ex2_answer_balancing", &["a negative mass is unphysical"]);
     // A mass equated to a number is dimensionally inconsistent.
-    fails_with(&set(&["m1 = -1"]), "ex2_answer_balancing", &["compares `m1`, in kg, with `-1`, in dimensionless"]);
+    fails_with(&set(&["m1 = -1"]), "ex2_answer_balancing", &["compares `m1`, in kg, with `-1`, dimensionless"]);
     fails_with(&set(&["rc2x <= -l2"]), "ex2_answer_balancing", &["is not an equation"]);
     passes(&set(&["a4 = 0 and a5 = 0 and a6 = 0"]), "ex2_answer_balancing");
 }
@@ -398,6 +404,17 @@ fn huge_and_deeply_nested_formulas_are_refused_quickly() {
     let wide = vec!["sin(q2)"; 2_000].join("*");
     f.ex2.m = Some(vec![vec![wide, "0".into()], strings(&["0", "a3"])]);
     fails_with(&f, "ex2_answer_M", &["more than 5000 nodes"]);
+    // The longest chain the bounds allow (2 499 terms, a left spine as deep) is graded
+    // like any formula, within a test thread's stack.
+    let long = format!("a1 + a2*cos(q2)^2 + {}", vec!["0*q1"; 800].join(" + "));
+    f.ex2.m = Some(vec![vec![long, "0".into()], strings(&["0", "a3"])]);
+    passes(&f, "ex2_answer_M");
+    let long = vec!["q1"; 2_499].join("+");
+    f.ex2.m = Some(vec![vec![long, "0".into()], strings(&["0", "a3"])]);
+    fails_with(&f, "ex2_answer_M", &["is dimensionless, but an entry of M"]);
+    let long = format!("a1 + a2*cos(q2)^2 + 0*({})", vec!["q1"; 2_400].join("+"));
+    f.ex2.m = Some(vec![vec![long, "0".into()], strings(&["0", "a3"])]);
+    passes(&f, "ex2_answer_M");
     assert!(start.elapsed().as_secs_f64() < 5.0, "took {:?}", start.elapsed());
 }
 

@@ -38,7 +38,9 @@ pub enum Outcome {
 }
 
 fn fail(message: impl Into<String>) -> Outcome {
-    Outcome::Fail { message: message.into(), point: None }
+    // "in dimensionless" reads as "dimensionless".
+    let message = message.into().replace("is in dimensionless", "is dimensionless").replace("in dimensionless", "dimensionless");
+    Outcome::Fail { message, point: None }
 }
 
 /// A compiled formula: its key in the file, its text and its tree.
