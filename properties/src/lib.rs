@@ -11,7 +11,10 @@
 //! - [`mod@grade`]: the checks, the runner (fixed seeds, shrinking inside the hypotheses, time
 //!   budgets), the report and its Gradescope export;
 //! - [`theorems`] and [`strategies`]: the claims and their well-posed inputs;
-//! - [`process`]: the same checks against a program in any language, over JSON-RPC 2.0.
+//! - [`process`]: the same checks against a program in any language, over JSON-RPC 2.0;
+//! - [`answers`]: the exam as written — an answer file of formulas graded against the
+//!   oracle at random points, after a dimensional analysis, with feedback on where it is
+//!   wrong (`midterm answers check`).
 //!
 //! Conventions (standard DH, Jacobians `6×n` with linear rows first in the base frame, the
 //! wrench the end-effector exerts on the environment) are those of [`oracle`].

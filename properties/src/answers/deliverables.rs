@@ -483,7 +483,11 @@ pub fn base_parameter_count() -> Result<usize, String> {
 /// `Y(q, q̇, q̈) a = τ` (Newton–Euler) at random parameters and states, `p` is the oracle's
 /// number of base parameters, and the columns of `Y` are independent over random states.
 pub fn regressor(file: &AnswerFile, ctx: &Context, s: &mut Sampler) -> Outcome {
-    let (Some(_), Some(y)) = (&file.ex2.a, &file.ex2.y) else { return Outcome::Missing };
+    let y = match (&file.ex2.a, &file.ex2.y) {
+        (_, None) => return Outcome::Missing,
+        (None, Some(_)) => return fail("ex2.Y needs its coefficients: ex2.a is not in the file"),
+        (Some(_), Some(y)) => y,
+    };
     let mut run = || -> Result<Outcome, String> {
         if let Some(e) = &ctx.coefficient_error {
             return Err(e.clone());
@@ -651,6 +655,13 @@ pub fn equilibria(file: &AnswerFile, ctx: &Context, s: &mut Sampler) -> Outcome 
             let env = ctx.env(&p)?;
             let robot = robot(&p)?;
             let oracle: Vec<[f64; 2]> = closed_form::equilibria(&a).into_iter().map(|(q, _)| q).collect();
+            // Each is a root of Newton–Euler's g (the oracle's closed forms are tested
+            // complete against its root search): else this is no test point.
+            let scale = ex2::gravity_scale(&robot);
+            let roots = oracle.iter().all(|q| dynamics::gravity_terms(&robot, q).is_ok_and(|g| g.iter().all(|x| x.abs() <= 1e-9 * scale)));
+            if !roots {
+                continue;
+            }
             let side = format!("parameters where |a5| ≤ |a4| is {} (oracle's a4 = {}, a5 = {})", if exists { "true" } else { "false" }, num4(a[3]), num4(a[4]));
             let point = Some(parameters_text(&env, ctx.p()));
             let mut mine: Vec<([f64; 2], usize)> = Vec::new();

@@ -57,6 +57,8 @@ pub struct Deliverable {
     pub claim: &'static str,
     /// Points when the points file does not say.
     pub default_points: f64,
+    /// Against the oracle's numbers, or a property of the student's own answers.
+    pub kind: Kind,
     /// The judgement.
     pub judge: fn(&AnswerFile, &Context, &mut Sampler) -> Outcome,
 }
@@ -66,17 +68,17 @@ const EX4: &str = "Answers: Exercise 4 (formulas)";
 
 /// Every deliverable, in report order.
 pub const DELIVERABLES: [Deliverable; 11] = [
-    Deliverable { name: "ex2_answer_M", topic: EX2, claim: "M(q) equals the oracle's inertia matrix at random parameters and q", default_points: 2.0, judge: deliverables::inertia_matrix },
-    Deliverable { name: "ex2_answer_c", topic: EX2, claim: "c(q, q̇) equals the oracle's velocity terms", default_points: 1.0, judge: deliverables::velocity_terms },
-    Deliverable { name: "ex2_answer_g", topic: EX2, claim: "g(q) equals the oracle's gravity terms", default_points: 2.0, judge: deliverables::gravity_terms },
-    Deliverable { name: "ex2_answer_S", topic: EX2, claim: "S q̇ = c and Ṁ − 2S is skew-symmetric (Ṁ from your M); for n = 2 S is unique", default_points: 2.0, judge: deliverables::factorization },
-    Deliverable { name: "ex2_answer_a_Y", topic: EX2, claim: "Y(q, q̇, q̈) a = τ with Y_ik a_k torques, p = 6 and independent columns (any minimal parametrization)", default_points: 3.0, judge: deliverables::regressor },
-    Deliverable { name: "ex2_answer_tau_d", topic: EX2, claim: "τ_d(t) is the inverse dynamics along q_d = (2t, π/4)", default_points: 2.0, judge: deliverables::desired_torque },
-    Deliverable { name: "ex2_answer_equilibria", topic: EX2, claim: "the equilibria, with their conditions, are the set g(q) = 0 modulo 2π at parameters on both sides of |a5| ≤ |a4|", default_points: 3.0, judge: deliverables::equilibria },
-    Deliverable { name: "ex2_answer_balancing", topic: EX2, claim: "under the balancing equations (physical parameters) g(q) ≡ 0", default_points: 2.0, judge: deliverables::balancing },
-    Deliverable { name: "ex2_answer_tip_acceleration", topic: EX2, claim: "p̈_yz = J_yz M⁻¹ J_yzᵀ F for the balanced robot at rest", default_points: 2.0, judge: deliverables::tip_acceleration },
-    Deliverable { name: "ex4_answer_tau_moving", topic: EX4, claim: "τ is in the box and minimises Ė = q̇ᵀτ (any τ_j in the box for q̇_j = 0)", default_points: 2.0, judge: deliverables::ex4_moving },
-    Deliverable { name: "ex4_answer_tau_rest", topic: EX4, claim: "at rest τ minimises Ë = τᵀM⁻¹τ − gᵀM⁻¹τ (τ = g/2)", default_points: 2.0, judge: deliverables::ex4_rest },
+    Deliverable { name: "ex2_answer_M", topic: EX2, claim: "M(q) equals the oracle's inertia matrix at random parameters and q", default_points: 2.0, kind: Kind::Differential, judge: deliverables::inertia_matrix },
+    Deliverable { name: "ex2_answer_c", topic: EX2, claim: "c(q, q̇) equals the oracle's velocity terms", default_points: 1.0, kind: Kind::Differential, judge: deliverables::velocity_terms },
+    Deliverable { name: "ex2_answer_g", topic: EX2, claim: "g(q) equals the oracle's gravity terms", default_points: 2.0, kind: Kind::Differential, judge: deliverables::gravity_terms },
+    Deliverable { name: "ex2_answer_S", topic: EX2, claim: "S q̇ = c and Ṁ − 2S is skew-symmetric (Ṁ from your M); for n = 2 S is unique", default_points: 2.0, kind: Kind::SelfConsistency, judge: deliverables::factorization },
+    Deliverable { name: "ex2_answer_a_Y", topic: EX2, claim: "Y(q, q̇, q̈) a = τ with Y_ik a_k torques, p = 6 and independent columns (any minimal parametrization)", default_points: 3.0, kind: Kind::SelfConsistency, judge: deliverables::regressor },
+    Deliverable { name: "ex2_answer_tau_d", topic: EX2, claim: "τ_d(t) is the inverse dynamics along q_d = (2t, π/4)", default_points: 2.0, kind: Kind::Differential, judge: deliverables::desired_torque },
+    Deliverable { name: "ex2_answer_equilibria", topic: EX2, claim: "the equilibria, with their conditions, are the set g(q) = 0 modulo 2π at parameters on both sides of |a5| ≤ |a4|", default_points: 3.0, kind: Kind::Differential, judge: deliverables::equilibria },
+    Deliverable { name: "ex2_answer_balancing", topic: EX2, claim: "under the balancing equations (physical parameters) g(q) ≡ 0", default_points: 2.0, kind: Kind::SelfConsistency, judge: deliverables::balancing },
+    Deliverable { name: "ex2_answer_tip_acceleration", topic: EX2, claim: "p̈_yz = J_yz M⁻¹ J_yzᵀ F for the balanced robot at rest", default_points: 2.0, kind: Kind::Differential, judge: deliverables::tip_acceleration },
+    Deliverable { name: "ex4_answer_tau_moving", topic: EX4, claim: "τ is in the box and minimises Ė = q̇ᵀτ (any τ_j in the box for q̇_j = 0)", default_points: 2.0, kind: Kind::SelfConsistency, judge: deliverables::ex4_moving },
+    Deliverable { name: "ex4_answer_tau_rest", topic: EX4, claim: "at rest τ minimises Ë = τᵀM⁻¹τ − gᵀM⁻¹τ (τ = g/2)", default_points: 2.0, kind: Kind::Differential, judge: deliverables::ex4_rest },
 ];
 
 /// The names of the deliverables (accepted by the points file besides the code checks).
@@ -129,7 +131,7 @@ pub fn report(file: &AnswerFile, seed: &Seed, points: &Points) -> Report {
                 name: d.name,
                 topic: d.topic,
                 claim: d.claim,
-                kind: Kind::Differential,
+                kind: d.kind,
                 points: if status == Status::Passed { max_points } else { 0.0 },
                 status,
                 max_points,
@@ -154,7 +156,7 @@ pub fn errored_report(seed: &Seed, points: &Points, why: &str) -> Report {
             name: d.name,
             topic: d.topic,
             claim: d.claim,
-            kind: Kind::Differential,
+            kind: d.kind,
             status: Status::Errored,
             points: 0.0,
             max_points: points.points(d.name, d.default_points),
