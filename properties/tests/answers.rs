@@ -415,6 +415,11 @@ fn huge_and_deeply_nested_formulas_are_refused_quickly() {
     let long = format!("a1 + a2*cos(q2)^2 + 0*({})", vec!["q1"; 2_400].join("+"));
     f.ex2.m = Some(vec![vec![long, "0".into()], strings(&["0", "a3"])]);
     passes(&f, "ex2_answer_M");
+    // Absurd units are reported, never an overflow.
+    f.ex2.m = Some(vec![strings(&["l1^100*l1^100*l1^100", "0"]), strings(&["0", "a3"])]);
+    fails_with(&f, "ex2_answer_M", &["wrong units for the deliverable"]);
+    f.ex2.m = Some(vec![strings(&["g0^100", "0"]), strings(&["0", "a3"])]);
+    fails_with(&f, "ex2_answer_M", &["`g0^100` has absurd units"]);
     assert!(start.elapsed().as_secs_f64() < 5.0, "took {:?}", start.elapsed());
 }
 
@@ -466,4 +471,20 @@ fn the_readme_quotes_real_feedback() {
     let g = report.results.iter().find(|r| r.name == "ex2_answer_g").expect("g");
     assert!(readme.contains(&g.message), "the README's worked feedback is out of date; the tool says:\n{}", g.message);
     assert!(readme.contains(&report.summary()), "the README's table is out of date: {}", report.summary());
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config { cases: 300, failure_persistence: None, ..Default::default() })]
+    /// Any text as a formula — valid, invalid, undefined, absurd — gives a verdict, never a
+    /// panic: parsing, units, evaluation and feedback are total.
+    #[test]
+    fn any_text_as_a_formula_gives_a_verdict(text in "[a-z0-9 ()+*/^,.<=!-]{0,40}|(sin|cos|sqrt|acos|q1|q2|a4|g0|\\(|\\)|\\+|-|\\*|/|\\^|0|1|2|\\.5| ){0,30}") {
+        let mut f = official();
+        f.ex2.g = Some(vec![text.clone(), "a4*g0*cos(q1)*sin(q2)".into()]);
+        let ctx = properties::answers::deliverables::Context::new(&f);
+        let mut sampler = properties::answers::sample::Sampler::new(DEFAULT_SEED);
+        let _ = properties::answers::deliverables::gravity_terms(&f, &ctx, &mut sampler);
+        f.ex2.balancing = Some(vec![text.clone()]);
+        let _ = properties::answers::deliverables::balancing(&f, &ctx, &mut sampler);
+    }
 }

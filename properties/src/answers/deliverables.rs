@@ -500,7 +500,7 @@ pub fn regressor(file: &AnswerFile, ctx: &Context, s: &mut Sampler) -> Outcome {
             let k = idx % p;
             let d = ctx.dim(&fk.expr, &fk.src, false).map_err(|e| format!("{} = `{}`: {e}", fk.key, clip(&fk.src)))?;
             if let (Dim::Of(u), Dim::Of(ua)) = (d, ctx.coefficient_units[k]) {
-                let prod = Unit([u.0[0] + ua.0[0], u.0[1] + ua.0[1], u.0[2] + ua.0[2]]);
+                let prod = Unit([0, 1, 2].map(|k| u.0[k].saturating_add(ua.0[k])));
                 if prod != Unit::TORQUE {
                     return Err(format!(
                         "{} = `{}` is in {u} and a{} = `{}` in {ua}: their product is in {prod}, but each Y_ik a_k is a torque (N·m): wrong units",

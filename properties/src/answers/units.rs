@@ -42,11 +42,13 @@ impl Unit {
     /// N·m = kg·m²/s² (a torque).
     pub const TORQUE: Unit = Unit([1, 2, -2]);
 
+    // Saturating: a formula such as `l1^100*l1^100` has absurd units, reported as such,
+    // never an overflow.
     fn mul(self, o: Unit) -> Unit {
-        Unit([self.0[0] + o.0[0], self.0[1] + o.0[1], self.0[2] + o.0[2]])
+        Unit([0, 1, 2].map(|k| self.0[k].saturating_add(o.0[k])))
     }
     fn div(self, o: Unit) -> Unit {
-        Unit([self.0[0] - o.0[0], self.0[1] - o.0[1], self.0[2] - o.0[2]])
+        Unit([0, 1, 2].map(|k| self.0[k].saturating_sub(o.0[k])))
     }
 }
 
@@ -66,11 +68,11 @@ impl std::fmt::Display for Unit {
             if k == 1 {
                 return String::new();
             }
-            k.abs().to_string().chars().map(|c| digits[c.to_digit(10).unwrap_or(0) as usize]).collect()
+            k.unsigned_abs().to_string().chars().map(|c| digits[c.to_digit(10).unwrap_or(0) as usize]).collect()
         };
         let names = ["kg", "m", "s"];
         let num: Vec<String> = (0..3).filter(|&i| self.0[i] > 0).map(|i| format!("{}{}", names[i], sup(self.0[i]))).collect();
-        let den: Vec<String> = (0..3).filter(|&i| self.0[i] < 0).map(|i| format!("{}{}", names[i], sup(-self.0[i]))).collect();
+        let den: Vec<String> = (0..3).filter(|&i| self.0[i] < 0).map(|i| format!("{}{}", names[i], sup(self.0[i].saturating_neg()))).collect();
         let top = if num.is_empty() { "1".to_string() } else { num.join("·") };
         if den.is_empty() {
             write!(f, "{top}")
@@ -222,8 +224,11 @@ fn power(e: &Expr, base: Dim, exponent: &Expr, src: &str, exp_dim: Dim) -> Resul
         return Err(err(format!("`{}` raises a quantity in {u} to a variable power", e.text(src))));
     };
     let scaled: Vec<f64> = u.0.iter().map(|k| *k as f64 * n).collect();
-    if scaled.iter().any(|x| (x - x.round()).abs() > 1e-9 || x.abs() > 100.0) {
+    if scaled.iter().any(|x| (x - x.round()).abs() > 1e-9) {
         return Err(err(format!("`{}` has fractional units ({u} to the power {n})", e.text(src))));
+    }
+    if scaled.iter().any(|x| x.abs() > 100.0) {
+        return Err(err(format!("`{}` has absurd units ({u} to the power {n}: an exponent beyond 100)", e.text(src))));
     }
     let v = Unit([scaled[0].round() as i8, scaled[1].round() as i8, scaled[2].round() as i8]);
     Ok(if free_s { Dim::AnyS(v) } else { Dim::Of(v) })
