@@ -289,12 +289,13 @@ fn a_dimensional_slip_is_caught_by_units() {
     fails_with(&f, "ex2_answer_a_Y", &["ex2.Y[0][3]", "their product is in kg·m", "a torque"]);
 }
 
-/// A sign slip is attributed to its term: "the term … is wrong by a factor −1".
+/// A sign slip is attributed to its term: "the coefficient of sin q1 cos q2 (the term …)
+/// is wrong by a factor −1".
 #[test]
 fn a_sign_slip_is_attributed_to_its_term() {
     let mut f = official();
     f.ex2.g = Some(strings(&["-a4*g0*sin(q1)*cos(q2) + a5*g0*sin(q1) + a6*g0*cos(q1)", "a4*g0*cos(q1)*sin(q2)"]));
-    fails_with(&f, "ex2_answer_g", &["the term `-a4*g0*sin(q1)*cos(q2)` is wrong by a factor −1 (a sign)"]);
+    fails_with(&f, "ex2_answer_g", &["the coefficient of sin q1 cos q2 (the term `-a4*g0*sin(q1)*cos(q2)`) is wrong by a factor −1 (a sign)"]);
     let mut f = official();
     f.ex2.m = Some(vec![strings(&["a1 + a2*cos(q2)", "0"]), strings(&["0", "a3"])]);
     fails_with(&f, "ex2_answer_M", &["the term `a2*cos(q2)` should be a term in cos² q2"]);

@@ -189,11 +189,22 @@ pub fn attribute_terms(d: &[f64], terms: &[(String, Vec<f64>)], envs: &[Vec<f64>
         return None;
     }
     let good = |res: f64| res <= 1e-6 * dn;
+    let basis = basis(vars);
+    let columns: Vec<(String, Vec<f64>)> = basis.iter().map(|(n, f)| (n.clone(), envs.iter().map(|e| f.iter().map(|x| x.at(e)).product()).collect())).collect();
+    // The monomial a term is (a coefficient times it), if it is one.
+    let monomial = |tcol: &[f64]| -> Option<String> {
+        let tn = tcol.iter().map(|x| x * x).sum::<f64>().sqrt();
+        columns.iter().find_map(|(name, col)| fit(tcol, &[col]).filter(|(_, r)| *r <= 1e-9 * tn).map(|_| name.clone()))
+    };
     // 1. One of the formula's own terms, by a factor.
     for (what, col) in terms {
         if let Some((c, res)) = fit(d, &[col]) {
             if good(res) {
                 let factor = 1.0 - c[0];
+                let what = match monomial(col) {
+                    Some(m) if terms.len() > 1 && m != "1 (a constant)" => format!("the coefficient of {m} ({what})"),
+                    _ => what.clone(),
+                };
                 return Some(if factor.abs() < 1e-9 {
                     format!("{what} should not be there (the rest is right)")
                 } else if (factor + 1.0).abs() < 1e-9 {
@@ -205,8 +216,6 @@ pub fn attribute_terms(d: &[f64], terms: &[(String, Vec<f64>)], envs: &[Vec<f64>
         }
     }
     // 2. and 3. A monomial of the state variables, alone or replacing a term.
-    let basis = basis(vars);
-    let columns: Vec<(String, Vec<f64>)> = basis.iter().map(|(n, f)| (n.clone(), envs.iter().map(|e| f.iter().map(|x| x.at(e)).product()).collect())).collect();
     for (name, col) in &columns {
         if let Some((c, res)) = fit(d, &[col]) {
             if good(res) {
