@@ -473,3 +473,53 @@ pub fn energy_case() -> impl Strategy<Value = EnergyCase> {
         EnergyCase { case, torque }
     })
 }
+
+/// Probability that a case of [`power_case`] or [`free_motion_case`] starts at rest
+/// (`q̇ = 0`), and that a [`power_case`]'s effort is zero.
+pub const SPECIAL_CASE_PROBABILITY: f64 = 0.25;
+
+/// The robot case of `joints`, at rest when `at_rest`.
+fn assemble_sometimes_at_rest(joints: &[JointDraw], g: [f64; 3], wrench: [f64; 6], at_rest: bool) -> RobotCase {
+    let mut case = assemble(joints, g, wrench);
+    if at_rest {
+        case.dq.iter_mut().for_each(|v| *v = 0.0);
+    }
+    case
+}
+
+/// A [`RobotCase`] distributed as in [`robot_case`], except that it is at rest (`q̇ = 0`)
+/// with probability [`SPECIAL_CASE_PROBABILITY`]: the start of a free motion.
+pub fn free_motion_case() -> impl Strategy<Value = RobotCase> {
+    (prop::collection::vec(joint_draw(), 1..=7), gravity(), wrench(), prop::bool::weighted(SPECIAL_CASE_PROBABILITY))
+        .prop_map(|(joints, g, w, at_rest)| assemble_sometimes_at_rest(&joints, g, w, at_rest))
+}
+
+/// A robot at a state and a joint effort at that instant, for the power balance.
+#[derive(Clone, Debug)]
+pub struct PowerCase {
+    /// The robot and its state `(q, q̇)` (its `q̈` and wrench are not used).
+    pub case: RobotCase,
+    /// The effort `τ = M(q) a` (the oracle's `M`), or `0`.
+    pub tau: Vec<f64>,
+}
+
+/// A [`PowerCase`]: a robot and state distributed as in [`free_motion_case`] (at rest with
+/// probability [`SPECIAL_CASE_PROBABILITY`]) and an effort `τ = M(q) a` with
+/// `a_i ∈ [−2, 2]` (steps of 0.1; accelerations of that order on every robot however its
+/// inertia is distributed), or `τ = 0` with probability [`SPECIAL_CASE_PROBABILITY`].
+pub fn power_case() -> impl Strategy<Value = PowerCase> {
+    let joints = prop::collection::vec((joint_draw(), scaled(-20..=20, 0.1)), 1..=7);
+    let special = (prop::bool::weighted(SPECIAL_CASE_PROBABILITY), prop::bool::weighted(SPECIAL_CASE_PROBABILITY));
+    (joints, gravity(), wrench(), special).prop_map(|(joints, g, w, (at_rest, free))| {
+        let draws: Vec<JointDraw> = joints.iter().map(|j| j.0).collect();
+        let case = assemble_sometimes_at_rest(&draws, g, w, at_rest);
+        let n = case.robot.dof();
+        let tau = if free {
+            vec![0.0; n]
+        } else {
+            let m = oracle::dynamics::inertia_matrix(&case.robot, &case.q).expect("valid case");
+            (0..n).map(|i| (0..n).map(|j| m[(i, j)] * joints[j].1).sum()).collect()
+        };
+        PowerCase { case, tau }
+    })
+}

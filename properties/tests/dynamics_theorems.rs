@@ -1,11 +1,11 @@
 //! Every dynamics theorem holds for the oracle (fixed seed; see `properties::config`).
-//! The case counts keep the whole file under 20 s in the test profile (about 10 s of
-//! work on one core: 16 × 1024 cheap cases ≈ 1 s, 3 × 192 simulations of 800 RK4 steps
-//! ≈ 7 s, 2 × 384 stacked regressors ≈ 2 s).
+//! The case counts keep the whole file under 20 s in the test profile (about 6 s of
+//! work on one core: 18 × 1024 cheap cases ≈ 1 s, 192 simulations of 800 RK4 steps
+//! ≈ 2.5 s, 2 × 384 stacked regressors ≈ 2 s).
 
 use proptest::prelude::*;
 use properties::config;
-use properties::strategies::{energy_case, robot_case};
+use properties::strategies::{energy_case, free_motion_case, power_case, robot_case};
 use properties::submissions::Oracle;
 use properties::theorems::dynamics;
 
@@ -99,22 +99,27 @@ proptest! {
 }
 
 proptest! {
+    // Each case evaluates the model once and the energy five times.
+    #![proptest_config(config::theorem(1024))]
+
+    #[test]
+    fn energy_balance_along_own_motion(c in power_case()) {
+        dynamics::energy_balance_along_own_motion(&Oracle, &c)?;
+    }
+
+    #[test]
+    fn energy_conserved_in_free_motion(c in free_motion_case()) {
+        dynamics::energy_conserved_in_free_motion(&Oracle, &c)?;
+    }
+}
+
+proptest! {
     // Each case integrates 800 RK4 steps of the model (≈ 13 ms).
     #![proptest_config(config::theorem(192))]
 
     #[test]
-    fn energy_balance_along_simulated_motion(c in energy_case()) {
-        dynamics::energy_balance_along_simulated_motion(&Oracle, &c)?;
-    }
-
-    #[test]
-    fn energy_conserved_in_free_motion(c in robot_case()) {
-        dynamics::energy_conserved_in_free_motion(&Oracle, &c)?;
-    }
-
-    #[test]
-    fn oracle_simulate_matches_rk4(c in energy_case()) {
-        dynamics::oracle_simulate_matches_rk4(&c)?;
+    fn oracle_simulation_balances_energy(c in energy_case()) {
+        dynamics::oracle_simulation_balances_energy(&c)?;
     }
 }
 

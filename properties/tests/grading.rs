@@ -229,3 +229,69 @@ fn equilibria_in_zero_to_two_pi_pass_as_the_contract_says() {
     let contract = include_str!("../src/contract/ex2.rs");
     assert!(contract.contains("compared modulo 2π") && !contract.contains("(−π, π]²"), "the contract states how equilibria are compared");
 }
+
+/// The oracle's dynamics, counting the calls the harness makes to each method.
+#[derive(Clone, Default)]
+struct Counting(Arc<std::sync::Mutex<std::collections::BTreeMap<&'static str, usize>>>);
+
+impl Counting {
+    fn count(&self, method: &'static str) {
+        *self.0.lock().unwrap().entry(method).or_default() += 1;
+    }
+    fn total(&self) -> usize {
+        self.0.lock().unwrap().values().sum()
+    }
+}
+
+impl properties::contract::Dynamics for Counting {
+    fn inverse_dynamics(&self, robot: &oracle::dynamics::Robot, q: &[f64], dq: &[f64], ddq: &[f64], gravity: bool, wrench: Option<[f64; 6]>) -> properties::contract::Answer<Vec<f64>> {
+        self.count("inverse_dynamics");
+        Oracle.inverse_dynamics(robot, q, dq, ddq, gravity, wrench)
+    }
+    fn inertia_matrix(&self, robot: &oracle::dynamics::Robot, q: &[f64]) -> properties::contract::Answer<faer::Mat<f64>> {
+        self.count("inertia_matrix");
+        properties::contract::Dynamics::inertia_matrix(&Oracle, robot, q)
+    }
+    fn velocity_terms(&self, robot: &oracle::dynamics::Robot, q: &[f64], dq: &[f64]) -> properties::contract::Answer<Vec<f64>> {
+        self.count("velocity_terms");
+        properties::contract::Dynamics::velocity_terms(&Oracle, robot, q, dq)
+    }
+    fn gravity_terms(&self, robot: &oracle::dynamics::Robot, q: &[f64]) -> properties::contract::Answer<Vec<f64>> {
+        self.count("gravity_terms");
+        properties::contract::Dynamics::gravity_terms(&Oracle, robot, q)
+    }
+    fn factorization(&self, robot: &oracle::dynamics::Robot, q: &[f64], dq: &[f64]) -> properties::contract::Answer<faer::Mat<f64>> {
+        self.count("factorization");
+        properties::contract::Dynamics::factorization(&Oracle, robot, q, dq)
+    }
+    fn jacobian(&self, robot: &oracle::dynamics::Robot, q: &[f64]) -> properties::contract::Answer<faer::Mat<f64>> {
+        self.count("jacobian");
+        Oracle.jacobian(robot, q)
+    }
+    fn energy(&self, robot: &oracle::dynamics::Robot, q: &[f64], dq: &[f64]) -> properties::contract::Answer<(f64, f64)> {
+        self.count("energy");
+        Oracle.energy(robot, q, dq)
+    }
+}
+
+/// The energy checks ask the submission's model once per case, `M`, `c`, `g` at the case's
+/// state, and its energy five times (the stencil of the power balance): 8 calls per case,
+/// where integrating the model took about 10⁴. Prints the calls of every Dynamics check.
+#[test]
+fn the_energy_checks_make_eight_calls_per_case() {
+    oracle::init();
+    let settings = Settings { case_scale: 1.0, ..Settings::default() };
+    for check in properties::grade::registry().iter().filter(|c| c.contract == "Dynamics") {
+        let counting = Counting::default();
+        let sub: Shared = Arc::new(Selection::<_, Unselected, Selected, Unselected, Unselected>::new(counting.clone()));
+        assert_eq!(run_check(check, &sub, &settings).0, Verdict::Passed, "{}", check.name);
+        let calls = counting.0.lock().unwrap().clone();
+        eprintln!("{:<40} {:>6} calls {calls:?}", check.name, counting.total());
+        if check.name.starts_with("dynamics_energy_") && check.name != "dynamics_energy_matches_oracle" {
+            let cases = calls["inertia_matrix"];
+            let expected: std::collections::BTreeMap<&str, usize> = [("energy", 5 * cases), ("gravity_terms", cases), ("inertia_matrix", cases), ("velocity_terms", cases)].into();
+            assert_eq!(calls, expected, "{}: M, c, g once and E five times per case", check.name);
+            assert_eq!(cases, 64, "{}: one case per state", check.name);
+        }
+    }
+}

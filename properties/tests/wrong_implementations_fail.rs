@@ -154,7 +154,7 @@ fn every_mutant_is_rejected_by_some_theorem() {
 // Dynamics: each mutant of `DynamicsMutant` is rejected by a named theorem.
 // ---------------------------------------------------------------------------------------
 
-use properties::strategies::{energy_case, robot_case, RobotCase};
+use properties::strategies::{free_motion_case, power_case, robot_case, RobotCase};
 use properties::submissions::mutants::DynamicsMutant as D;
 use properties::theorems::dynamics;
 
@@ -263,7 +263,7 @@ fn differential_checks_reject_data_and_convention_mistakes() {
 fn offset_potential_energy_is_self_consistent() {
     let m = D::PotentialEnergyOffset;
     assert_eq!(falsify(robot_case(), CASES, |c| dynamics::gravity_terms_are_potential_gradient(&m, c)), Ok(None));
-    assert_eq!(falsify(robot_case(), 16, |c| dynamics::energy_conserved_in_free_motion(&m, c)), Ok(None));
+    assert_eq!(falsify(free_motion_case(), CASES, |c| dynamics::energy_conserved_in_free_motion(&m, c)), Ok(None));
 }
 
 /// The COM-free model is self-consistent (it is the exact model of another robot): every
@@ -286,11 +286,28 @@ fn com_free_model_is_self_consistent() {
 #[test]
 fn energy_balance_rejects_inconsistent_models() {
     for m in [D::CoriolisSignFlipped, D::GravitySignFlipped, D::DiagonalInertiaMatrix] {
-        assert_dynamics_rejected("energy_balance_along_simulated_motion", m, falsify(energy_case(), 64, |c| dynamics::energy_balance_along_simulated_motion(&m, c)));
+        assert_dynamics_rejected("energy_balance_along_own_motion", m, falsify(power_case(), 64, |c| dynamics::energy_balance_along_own_motion(&m, c)));
+        assert_dynamics_rejected("energy_conserved_in_free_motion", m, falsify(free_motion_case(), 64, |c| dynamics::energy_conserved_in_free_motion(&m, c)));
     }
-    for m in [D::CoriolisSignFlipped, D::GravitySignFlipped] {
-        assert_dynamics_rejected("energy_conserved_in_free_motion", m, falsify(robot_case(), 64, |c| dynamics::energy_conserved_in_free_motion(&m, c)));
+}
+
+/// From rest the balance is checked to second order (`Ë = q̈ᵀτ`), which can fail too: a
+/// wrong `g` or `M` changes `q̈ = M⁻¹(τ − g)` there, while the Coriolis terms vanish at rest
+/// and their sign cannot matter.
+#[test]
+fn energy_balance_from_rest_rejects_wrong_gravity_and_inertia_but_not_coriolis() {
+    use proptest::strategy::Strategy;
+    let at_rest = || {
+        power_case().prop_map(|mut c| {
+            c.case.dq.iter_mut().for_each(|v| *v = 0.0);
+            c
+        })
+    };
+    for m in [D::GravitySignFlipped, D::DiagonalInertiaMatrix] {
+        assert_dynamics_rejected("energy_balance_along_own_motion (at rest)", m, falsify(at_rest(), 64, |c| dynamics::energy_balance_along_own_motion(&m, c)));
     }
+    let m = D::CoriolisSignFlipped;
+    assert_eq!(falsify(at_rest(), 64, |c| dynamics::energy_balance_along_own_motion(&m, c)), Ok(None), "{m:?} at rest");
 }
 
 /// The theorem that rejects each mutant (exhaustive: a new mutant needs an entry).

@@ -3,7 +3,7 @@
 use super::run::{property, single};
 use super::{Check, Kind};
 use crate::strategies::exam::{ex2_case, ex4_case};
-use crate::strategies::{clearance_case, energy_case, pg_case, redundant_arm, robot_case, spatial_clearance_case, tp_case};
+use crate::strategies::{clearance_case, free_motion_case, pg_case, power_case, redundant_arm, robot_case, spatial_clearance_case, tp_case};
 use crate::submissions::Oracle;
 use crate::theorems::{clearance, dynamics, energy, ex2, kinematics, redundancy};
 
@@ -66,8 +66,8 @@ pub fn registry() -> Vec<Check> {
         check!(dynamics_wrench_in_motion, EX3, "Dynamics", SelfConsistency, 1.0, 64, robot_case(), dynamics::wrench_adds_jacobian_transpose_in_motion, "a wrench adds Jᵀ F_e in any motion"),
         check!(dynamics_gravity_is_potential_gradient, EX3, "Dynamics", SelfConsistency, 1.0, 48, robot_case(), dynamics::gravity_terms_are_potential_gradient, "g(q) = ∂U/∂q"),
         check!(dynamics_kinetic_energy, EX3, "Dynamics", SelfConsistency, 1.0, 64, robot_case(), dynamics::kinetic_energy_is_quadratic_form, "T = ½ q̇ᵀ M q̇"),
-        check!(dynamics_energy_balance, EX3, "Dynamics", SelfConsistency, 2.0, 12, energy_case(), dynamics::energy_balance_along_simulated_motion, "E(t) − E(0) = ∫ q̇ᵀτ dt along a simulated motion"),
-        check!(dynamics_energy_conserved, EX3, "Dynamics", SelfConsistency, 1.0, 12, robot_case(), dynamics::energy_conserved_in_free_motion, "with τ = 0 the energy is conserved"),
+        check!(dynamics_energy_balance, EX3, "Dynamics", SelfConsistency, 2.0, 64, power_case(), dynamics::energy_balance_along_own_motion, "E(t) − E(0) = ∫ q̇ᵀτ dt along the motion of the submission's own model: Ė = q̇ᵀτ (Ë = q̈ᵀτ from rest)"),
+        check!(dynamics_energy_conserved, EX3, "Dynamics", SelfConsistency, 1.0, 64, free_motion_case(), dynamics::energy_conserved_in_free_motion, "with τ = 0 the energy is conserved: Ė = 0 (Ë = 0 from rest)"),
         check!(dynamics_ne_matches_oracle, EX3, "Dynamics", Differential, 2.0, 64, robot_case(), dynamics::inverse_dynamics_matches_oracle, "NE with gravity and wrench equals the oracle's"),
         check!(dynamics_m_matches_oracle, EX3, "Dynamics", Differential, 1.0, 64, robot_case(), dynamics::inertia_matrix_matches_oracle, "M(q) equals the oracle's"),
         check!(dynamics_g_matches_oracle, EX3, "Dynamics", Differential, 1.0, 64, robot_case(), dynamics::gravity_terms_match_oracle, "g(q) equals the oracle's"),

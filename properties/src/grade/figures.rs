@@ -78,5 +78,5 @@ impl Figure for ClearanceCase {
 impl Figure for crate::strategies::Arm {}
 impl Figure for Ex2Case {}
 impl Figure for crate::strategies::RobotCase {}
-impl Figure for crate::strategies::EnergyCase {}
+impl Figure for crate::strategies::PowerCase {}
 impl Figure for Ex4Case {}

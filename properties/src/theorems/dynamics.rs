@@ -12,7 +12,7 @@
 use super::answer;
 use crate::compare::{col_close, ensure, mat_close, max_abs, Tol};
 use crate::contract::{Answer, Dynamics};
-use crate::strategies::{EnergyCase, RobotCase};
+use crate::strategies::{EnergyCase, PowerCase, RobotCase};
 use crate::submissions::Oracle;
 use faer::linalg::solvers::Solve;
 use faer::{Col, Mat, Side};
@@ -297,122 +297,134 @@ pub fn jacobian_matches_oracle<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> su
     mat_close("J(q) (must equal the oracle's)", got.as_ref(), expected.as_ref(), Tol::scaled(1e-9, max_abs(expected.as_ref())))
 }
 
-/// Time step of the energy theorems (s).
-pub const ENERGY_DT: f64 = 2.5e-4;
-/// Number of RK4 steps of the energy theorems (even, for Simpson's rule): `T = 0.2 s`.
-pub const ENERGY_STEPS: usize = 800;
-/// Tolerance of the energy balance, relative to the energy scale of the motion.
-pub const ENERGY_RTOL: f64 = 1e-6;
+/// Largest joint displacement (rad or m) per step of the power-balance stencil in motion:
+/// the step is `h = POWER_STEP / ω` (see [`energy_balance_along_own_motion`]).
+pub const POWER_STEP: f64 = 1e-3;
+/// The same at rest, where the second difference's round-off `∝ 1/h²` needs a longer step.
+pub const POWER_STEP_AT_REST: f64 = 3e-3;
+/// Tolerance of the power balance, relative to the power scale of its terms.
+pub const POWER_RTOL: f64 = 1e-6;
+/// Round-off assumed for one energy value, relative to `max|T| + Σ m_i ‖g₀‖ max(‖p_ci‖, 1)`
+/// (about `450 ε`: sums over up to 7 links of products of chained rotations).
+pub const ENERGY_ROUNDOFF: f64 = 1e-13;
 
-/// `q̈ = M⁻¹ (τ − c − g)` from the submission's own `M`, `c`, `g` (Cholesky).
-fn own_forward_dynamics<S: Dynamics + ?Sized>(s: &S, r: &Robot, q: &[f64], dq: &[f64], tau: &[f64]) -> Result<Vec<f64>, super::CaseError> {
+/// The submission's own model at one state.
+struct OwnModel {
+    /// `q̈ = M⁻¹ (τ − c − g)`.
+    ddq: Vec<f64>,
+    /// `c(q, q̇)`.
+    c: Vec<f64>,
+    /// `g(q)`.
+    g: Vec<f64>,
+}
+
+/// `q̈ = M⁻¹ (τ − c − g)` from the submission's own `M`, `c`, `g` (Cholesky), with its `c`
+/// and `g`.
+fn own_forward_dynamics<S: Dynamics + ?Sized>(s: &S, r: &Robot, q: &[f64], dq: &[f64], tau: &[f64]) -> Result<OwnModel, super::CaseError> {
     let n = r.dof();
     let m = inertia_of(s, r, q)?;
-    let v = vector("velocity_terms", s.velocity_terms(r, q, dq), n)?;
+    let c = vector("velocity_terms", s.velocity_terms(r, q, dq), n)?;
     let g = vector("gravity_terms", s.gravity_terms(r, q), n)?;
-    let llt = m
-        .llt(Side::Lower)
-        .map_err(|e| TestCaseError::fail(format!("M(q) is not positive definite along the motion ({e:?}) at q = {q:?}")))?;
-    let mut rhs = Mat::from_fn(n, 1, |i, _| tau[i] - v[i] - g[i]);
+    let llt = m.llt(Side::Lower).map_err(|e| TestCaseError::fail(format!("M(q) is not positive definite ({e:?}) at q = {q:?}")))?;
+    let mut rhs = Mat::from_fn(n, 1, |i, _| tau[i] - c[i] - g[i]);
     llt.solve_in_place(rhs.as_mut());
-    Ok((0..n).map(|i| rhs[(i, 0)]).collect())
+    Ok(OwnModel { ddq: (0..n).map(|i| rhs[(i, 0)]).collect(), c, g })
 }
 
-/// Samples `(t_k, q_k, q̇_k)` of a motion.
-type Samples = Vec<(f64, Vec<f64>, Vec<f64>)>;
-
-/// The samples `k = 0..=ENERGY_STEPS` of the classical RK4 integration of the submission's
-/// own model under `τ(t)`.
-fn simulate_own_model<S: Dynamics + ?Sized>(s: &S, r: &Robot, q0: &[f64], dq0: &[f64], torque: &dyn Fn(f64) -> Vec<f64>) -> Result<Samples, super::CaseError> {
-    let dt = ENERGY_DT;
-    let mut out = vec![(0.0, q0.to_vec(), dq0.to_vec())];
-    let (mut q, mut dq) = (q0.to_vec(), dq0.to_vec());
-    for k in 0..ENERGY_STEPS {
-        let t = k as f64 * dt;
-        let f = |t: f64, q: &[f64], dq: &[f64]| own_forward_dynamics(s, r, q, dq, &torque(t));
-        let (k1q, k1v) = (dq.clone(), f(t, &q, &dq)?);
-        let (q2, v2) = (along(&q, dt / 2.0, &k1q), along(&dq, dt / 2.0, &k1v));
-        let k2v = f(t + dt / 2.0, &q2, &v2)?;
-        let (q3, v3) = (along(&q, dt / 2.0, &v2), along(&dq, dt / 2.0, &k2v));
-        let k3v = f(t + dt / 2.0, &q3, &v3)?;
-        let (q4, v4) = (along(&q, dt, &v3), along(&dq, dt, &k3v));
-        let k4v = f(t + dt, &q4, &v4)?;
-        for i in 0..q.len() {
-            q[i] += dt / 6.0 * (k1q[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
-            dq[i] += dt / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
-        }
-        ensure(q.iter().chain(&dq).all(|x| x.is_finite()), || format!("the simulated state is not finite at t = {:.3} s", t + dt))?;
-        out.push((t + dt, q.clone(), dq.clone()));
-    }
-    Ok(out)
+/// `Σ_i |x_i| (|τ_i| + |c_i| + |g_i|)`: the size of the terms of `xᵀτ = xᵀ(M q̈ + c + g)`.
+fn power_scale(x: &[f64], tau: &[f64], own: &OwnModel) -> f64 {
+    (0..x.len()).map(|i| x[i].abs() * (tau[i].abs() + own.c[i].abs() + own.g[i].abs())).sum()
 }
 
-/// Checks `E(t_k) − E(0) = W(t_k) = ∫₀^{t_k} q̇ᵀτ dt` at the even samples (Simpson's rule
-/// on the samples), with the submission's own energies.
-fn energy_balance<S: Dynamics + ?Sized>(s: &S, r: &Robot, q0: &[f64], dq0: &[f64], torque: &dyn Fn(f64) -> Vec<f64>) -> super::Outcome {
-    // Ask for the energy first: a submission without it is told so before a simulation of
-    // 3200 model evaluations (each a round trip in process mode).
-    answer("energy", s.energy(r, q0, dq0))?;
-    let motion = simulate_own_model(s, r, q0, dq0, torque)?;
-    let mut energies = Vec::with_capacity(motion.len());
-    let mut power = Vec::with_capacity(motion.len());
-    for (t, q, dq) in &motion {
-        energies.push(answer("energy", s.energy(r, q, dq))?);
-        power.push(dq.iter().zip(torque(*t)).map(|(v, f)| v * f).sum::<f64>());
+/// The power balance of the submission's own model at `(q, q̇)` under the effort `τ`; see
+/// [`energy_balance_along_own_motion`].
+fn power_balance<S: Dynamics + ?Sized>(s: &S, r: &Robot, q: &[f64], dq: &[f64], tau: &[f64]) -> super::Outcome {
+    // The energy first: a submission without it is told so before its model is asked.
+    let (t0, u0) = answer("energy", s.energy(r, q, dq))?;
+    let own = own_forward_dynamics(s, r, q, dq, tau)?;
+    let ddq = &own.ddq;
+    let at_rest = dq.iter().all(|v| *v == 0.0);
+    let omega = vmax(dq).max(vmax(ddq).sqrt()).max(1.0);
+    let h = if at_rest { POWER_STEP_AT_REST } else { POWER_STEP } / omega;
+    // f_k = E(γ(kh)), γ(s) = (q + s q̇ + ½ s² q̈, q̇ + s q̈), k = −2 … 2.
+    let mut f = [0.0; 5];
+    f[2] = t0 + u0;
+    let mut kinetic = t0.abs();
+    for k in [-2i32, -1, 1, 2] {
+        let sk = f64::from(k) * h;
+        let qs: Vec<f64> = (0..q.len()).map(|i| q[i] + sk * dq[i] + 0.5 * sk * sk * ddq[i]).collect();
+        let (t, u) = answer("energy", s.energy(r, &qs, &along(dq, sk, ddq)))?;
+        ensure(t.is_finite() && u.is_finite(), || format!("energy: non-finite (T, U) = ({t}, {u}) at q = {qs:?}"))?;
+        f[(k + 2) as usize] = t + u;
+        kinetic = kinetic.max(t.abs());
     }
-    let dt = ENERGY_DT;
-    let (t0, u0) = energies[0];
-    let mut work = vec![0.0; motion.len()];
-    let mut absolute_work = 0.0f64;
-    let mut scale = 0.0f64;
-    for k in (2..motion.len()).step_by(2) {
-        work[k] = work[k - 2] + dt / 3.0 * (power[k - 2] + 4.0 * power[k - 1] + power[k]);
-        absolute_work += dt / 2.0 * (power[k - 2].abs() + 2.0 * power[k - 1].abs() + power[k].abs());
-        let (t, u) = energies[k];
-        scale = scale.max(t).max((u - u0).abs()).max(absolute_work);
-    }
-    let tol = Tol::scaled(ENERGY_RTOL, scale.max(t0));
-    for k in (2..motion.len()).step_by(2) {
-        let (t, u) = energies[k];
-        let residual = (t + u) - (t0 + u0) - work[k];
-        ensure(residual.abs() <= tol.abs, || {
-            format!(
-                "energy balance violated at t = {:.3} s: E(t) − E(0) = {:.9e}, ∫ q̇ᵀτ dt = {:.9e} (residual {residual:.3e}, tolerance {:.1e}; T = {t:.6e}, U = {u:.6e})",
-                motion[k].0,
-                (t + u) - (t0 + u0),
-                work[k],
-                tol.abs
-            )
-        })?;
-    }
-    Ok(())
+    let eta = ENERGY_ROUNDOFF * (kinetic + weight_scale(r, q)?);
+    let (what, stencil, claim, scale, roundoff) = if at_rest {
+        let d2 = (-f[0] + 16.0 * f[1] - 30.0 * f[2] + 16.0 * f[3] - f[4]) / (12.0 * h * h);
+        let claim: f64 = ddq.iter().zip(tau).map(|(a, t)| a * t).sum();
+        ("from rest, d²E/dt² (must equal q̈ᵀτ)", d2, claim, power_scale(ddq, tau, &own), 16.0 / 3.0 * eta / (h * h))
+    } else {
+        let d1 = (f[0] - 8.0 * f[1] + 8.0 * f[3] - f[4]) / (12.0 * h);
+        let claim: f64 = dq.iter().zip(tau).map(|(v, t)| v * t).sum();
+        ("dE/dt (must equal q̇ᵀτ)", d1, claim, power_scale(dq, tau, &own), 1.5 * eta / h)
+    };
+    let tol = Tol::scaled(POWER_RTOL, scale + roundoff / POWER_RTOL).abs;
+    ensure((stencil - claim).abs() <= tol, || {
+        format!(
+            "{what}: {stencil:.9e} (five-point difference of the submission's E = T + U along its own motion, step {h:.3e} s), but {claim:.9e} (residual {:.3e}, tolerance {tol:.1e}); q̈ = M⁻¹(τ − c − g) = {ddq:?} at q = {q:?}, q̇ = {dq:?}, τ = {tau:?}",
+            stencil - claim
+        )
+    })
 }
 
-/// **Energy balance: `E(t) − E(0) = ∫₀ᵗ q̇ᵀτ dt`** along a motion of the submission's own
-/// model, `q̈ = M⁻¹(τ − c − g)` from its `M`, `c`, `g` (Cholesky), integrated by classical
-/// RK4 with `dt =` [`ENERGY_DT`] for [`ENERGY_STEPS`] steps (0.2 s) from the case's `(q, q̇)`
-/// under the smooth effort `τ(t) = M(q₀) a(t)` of [`crate::strategies::SmoothTorque`], with
-/// `E = T + U` from its `energy`. Holds because `Ė = q̇ᵀ(M q̈ + ½ Ṁ q̇ + g) = q̇ᵀτ + q̇ᵀ(½ Ṁ q̇ − c)`
-/// and `q̇ᵀ c = ½ q̇ᵀṀq̇` (`Ṁ − 2S` skew). Work by Simpson's rule on the samples. Checked at
-/// every even sample: `|E − E(0) − W| ≤` [`ENERGY_RTOL`]` · max(scale, 1)`, `scale` the
-/// largest of `T`, `|U − U(0)|` and `∫|q̇ᵀτ| dt` over the motion.
+/// **Energy balance: `E(t) − E(0) = ∫₀ᵗ q̇ᵀτ dt` along every motion of the submission's own
+/// model**, checked in its differential form at the case's state `(q, q̇)` and effort `τ`
+/// ([`crate::strategies::power_case`]: at rest or `τ = 0` with probability ¼ each). The
+/// model is the submission's `q̈ = M⁻¹(τ − c − g)` (its `M`, `c`, `g`, Cholesky), the energy
+/// its `E = T + U` (`energy`). Claim: `Ė = q̇ᵀτ`; at rest (`q̇ = 0`, where `Ė = 0 = q̇ᵀτ`
+/// says nothing) `Ë = q̈ᵀτ`.
 ///
-/// Drift bound: RK4 and Simpson are `O(dt⁴)`. The generated motions reach `‖q̇‖∞ ≈ 35 rad/s`
-/// (light distal links swinging under gravity) with `λ_min(M)/λ_max(M)` down to `2·10⁻⁵`;
-/// on 6000 cases (seeds 1, 2, 7) the oracle's largest drift was `4·10⁻³` of the tolerance at
-/// this `dt`, and `0.97` of it at `4 dt` (the `dt⁴` law: a factor 256 per factor 4).
-pub fn energy_balance_along_simulated_motion<S: Dynamics + ?Sized>(s: &S, c: &EnergyCase) -> super::Outcome {
-    let torque = |t: f64| c.torque.at(t);
-    energy_balance(s, &c.case.robot, &c.case.q, &c.case.dq, &torque)
+/// Why it holds: `Ė = q̇ᵀ(M q̈ + ½ Ṁ q̇ + g) = q̇ᵀτ + q̇ᵀ(½ Ṁ q̇ − c)` and `q̇ᵀc = ½ q̇ᵀṀq̇`
+/// (`Ṁ − 2S` skew). Integrating along a motion gives the balance; differentiating
+/// `Ė = q̇ᵀτ` at rest gives `Ë = q̈ᵀτ + q̇ᵀτ̇ = q̈ᵀτ`. Conversely the balance along every
+/// motion is `Ė = q̇ᵀτ` at every state: checking it at independent states, each a motion's
+/// start, misses no violation that an integral over one motion would average out.
+///
+/// How `Ė` is measured: it depends on the motion through `(q, q̇, q̈)` only, so it is
+/// `f′(0)` for `f(s) = E(γ(s))` along the motion's Taylor polynomial
+/// `γ(s) = (q + s q̇ + ½ s² q̈, q̇ + s q̈)`. At rest `f(s) = F(s²/2)` with
+/// `F(σ) = σ q̈ᵀM(q + σq̈)q̈ + U(q + σq̈)`, so `f″(0) = F′(0) = q̈ᵀMq̈ + gᵀq̈`, which is `Ë(0)`
+/// of the motion: `∂T/∂q̇ = Mq̇` vanishes at rest, so `q⃛` does not enter. From the five
+/// values `f_k = f(kh)`, `k = −2 … 2` (five energy calls, with `M`, `c`, `g`: eight per case):
+/// - `Ė ≈ (f₋₂ − 8f₋₁ + 8f₁ − f₂)/(12h)`, error `≤ h⁴/30 · max|f⁽⁵⁾| + (3/2) η/h`;
+/// - `Ë ≈ (−f₋₂ + 16f₋₁ − 30f₀ + 16f₁ − f₂)/(12h²)`, error `≤ h⁴/90 · max|f⁽⁶⁾| + (16/3) η/h²`,
+///
+/// `η` the round-off of one energy value. The step follows the motion's time scale:
+/// `h = δ/ω`, `ω = max(‖q̇‖∞, ‖q̈‖∞^½, 1 s⁻¹)`, so the stencil moves each joint by at most
+/// `2δ + 2δ²` and `h^k f⁽ᵏ⁾` is the `k`-th derivative of `E` over such a displacement:
+/// the truncation is `O(δ⁴)` relative to the terms of the claim, with
+/// `δ =` [`POWER_STEP`] (`δ⁴ = 10⁻¹²`) in motion and [`POWER_STEP_AT_REST`] (`δ⁴ ≈ 10⁻¹⁰`)
+/// at rest.
+///
+/// Checked: `|stencil − claim| ≤` [`POWER_RTOL`]` · max(P, 1) + ρ`, where
+/// `P = Σ_i |x_i| (|τ_i| + |c_i| + |g_i|)` (`x = q̇` in motion, `x = q̈` at rest) bounds the
+/// terms `xᵀMq̈ = xᵀ(τ − c − g)`, `xᵀc`, `xᵀg` whose sum is the claim, and `ρ` is the
+/// stencil's round-off with `η =` [`ENERGY_ROUNDOFF`]` · (max_k |T_k| + Σ m_i ‖g₀‖ max(‖p_ci‖, 1))`.
+/// On 60 000 cases (seeds 1–20, 1 500 of this check and of
+/// [`energy_conserved_in_free_motion`] each) the largest residual of the oracle and of the
+/// independent implementation was `1.3·10⁻³` of this tolerance at rest and `8·10⁻⁵` in
+/// motion. The `δ⁴` law: at rest with `δ = 10⁻²` it was `0.08`, in motion with `δ = 2·10⁻³`
+/// `6·10⁻⁴` (a factor 14 for a factor 2).
+pub fn energy_balance_along_own_motion<S: Dynamics + ?Sized>(s: &S, c: &PowerCase) -> super::Outcome {
+    power_balance(s, &c.case.robot, &c.case.q, &c.case.dq, &c.tau)
 }
 
 /// **Without efforts the energy is conserved**: the special case `τ = 0` of
-/// [`energy_balance_along_simulated_motion`] (same integration and tolerance), a free
-/// motion under gravity from the case's `(q, q̇)`: `|E(t) − E(0)| ≤` [`ENERGY_RTOL`]` · max(scale, 1)`.
+/// [`energy_balance_along_own_motion`] (same stencil and tolerance) at the case's `(q, q̇)`
+/// ([`crate::strategies::free_motion_case`]: at rest with probability ¼), a free motion
+/// under gravity: `Ė = 0`, and from rest `Ë = 0`.
 pub fn energy_conserved_in_free_motion<S: Dynamics + ?Sized>(s: &S, c: &RobotCase) -> super::Outcome {
-    let n = c.robot.dof();
-    let torque = |_: f64| vec![0.0; n];
-    energy_balance(s, &c.robot, &c.q, &c.dq, &torque)
+    power_balance(s, &c.robot, &c.q, &c.dq, &vec![0.0; c.robot.dof()])
 }
 
 /// **The oracle's forward dynamics inverts Newton–Euler:**
@@ -430,22 +442,62 @@ pub fn forward_dynamics_inverts_newton_euler(c: &RobotCase) -> super::Outcome {
     col_close("forward_dynamics(q, q̇, NE(q, q̇, q̈)) (must equal q̈)", &col(&ddq), &col(&c.ddq), Tol::scaled(1e-7 * kappa.max(1.0), vmax(&c.ddq)))
 }
 
-/// **The oracle's `simulate` is the RK4 of the theorems:** its trajectory from the case's
-/// `(q, q̇)` under the case's `τ(t)` (`dt =` [`ENERGY_DT`], [`ENERGY_STEPS`] steps) equals
-/// the one the energy theorems integrate for the [`Oracle`] submission, sample by sample,
-/// within `1e-9` relative to the largest state entry. (About the oracle itself.)
-pub fn oracle_simulate_matches_rk4(c: &EnergyCase) -> super::Outcome {
+/// Time step of [`oracle_simulation_balances_energy`] (s).
+pub const ENERGY_DT: f64 = 2.5e-4;
+/// Number of RK4 steps of [`oracle_simulation_balances_energy`] (even, for Simpson's rule):
+/// `T = 0.2 s`.
+pub const ENERGY_STEPS: usize = 800;
+/// Tolerance of [`oracle_simulation_balances_energy`], relative to the energy scale of the
+/// motion.
+pub const ENERGY_RTOL: f64 = 1e-6;
+
+/// **The oracle's `simulate` keeps the energy balance `E(t) − E(0) = ∫₀ᵗ q̇ᵀτ dt`**, the
+/// integral form of [`energy_balance_along_own_motion`], along its classical RK4 motion
+/// (`dt =` [`ENERGY_DT`], [`ENERGY_STEPS`] steps: 0.2 s) from the case's `(q, q̇)` under the
+/// smooth effort `τ(t) = M(q₀) a(t)` of [`crate::strategies::SmoothTorque`], with the
+/// oracle's `E = T + U`. Work by Simpson's rule on the samples. Checked at every even
+/// sample: `|E − E(0) − W| ≤` [`ENERGY_RTOL`]` · max(scale, 1)`, `scale` the largest of `T`,
+/// `|U − U(0)|` and `∫|q̇ᵀτ| dt` over the motion. (About the oracle itself.)
+///
+/// Drift bound: RK4 and Simpson are `O(dt⁴)`. The generated motions reach `‖q̇‖∞ ≈ 35 rad/s`
+/// (light distal links swinging under gravity) with `λ_min(M)/λ_max(M)` down to `2·10⁻⁵`;
+/// on 6000 cases (seeds 1, 2, 7) the largest drift was `4·10⁻³` of the tolerance at this
+/// `dt`, and `0.97` of it at `4 dt` (the `dt⁴` law: a factor 256 per factor 4).
+pub fn oracle_simulation_balances_energy(c: &EnergyCase) -> super::Outcome {
     let r = &c.case.robot;
-    let torque = |t: f64| c.torque.at(t);
-    let ours = simulate_own_model(&Oracle, r, &c.case.q, &c.case.dq, &torque)?;
-    let theirs = oracle::dynamics::simulate(r, &c.case.q, &c.case.dq, |t, _, _| c.torque.at(t), ENERGY_DT, ENERGY_STEPS).map_err(|e| oracle_failure("simulate", e))?;
-    ensure(theirs.q.len() == ours.len(), || format!("simulate returned {} samples, expected {}", theirs.q.len(), ours.len()))?;
-    let scale = ours.iter().map(|(_, q, dq)| vmax(q).max(vmax(dq))).fold(0.0f64, f64::max);
-    let tol = Tol::scaled(1e-9, scale);
-    for (k, (t, q, dq)) in ours.iter().enumerate() {
-        ensure((theirs.time[k] - t).abs() <= 1e-12, || format!("sample {k}: simulate's time is {}, expected {t}", theirs.time[k]))?;
-        col_close(&format!("q at t = {t:.4} s (simulate vs RK4)"), &col(&theirs.q[k]), &col(q), tol)?;
-        col_close(&format!("q̇ at t = {t:.4} s (simulate vs RK4)"), &col(&theirs.dq[k]), &col(dq), tol)?;
+    let motion = oracle::dynamics::simulate(r, &c.case.q, &c.case.dq, |t, _, _| c.torque.at(t), ENERGY_DT, ENERGY_STEPS).map_err(|e| oracle_failure("simulate", e))?;
+    let energy = |q: &[f64], dq: &[f64]| Oracle.energy(r, q, dq).map_err(|e| oracle_failure("the energy", e));
+    let samples = motion.time.len();
+    let mut energies = Vec::with_capacity(samples);
+    let mut power = Vec::with_capacity(samples);
+    for k in 0..samples {
+        energies.push(energy(&motion.q[k], &motion.dq[k])?);
+        power.push(motion.dq[k].iter().zip(c.torque.at(motion.time[k])).map(|(v, f)| v * f).sum::<f64>());
+    }
+    let dt = ENERGY_DT;
+    let (t0, u0) = energies[0];
+    let mut work = vec![0.0; samples];
+    let mut absolute_work = 0.0f64;
+    let mut scale = 0.0f64;
+    for k in (2..samples).step_by(2) {
+        work[k] = work[k - 2] + dt / 3.0 * (power[k - 2] + 4.0 * power[k - 1] + power[k]);
+        absolute_work += dt / 2.0 * (power[k - 2].abs() + 2.0 * power[k - 1].abs() + power[k].abs());
+        let (t, u) = energies[k];
+        scale = scale.max(t).max((u - u0).abs()).max(absolute_work);
+    }
+    let tol = Tol::scaled(ENERGY_RTOL, scale.max(t0));
+    for k in (2..samples).step_by(2) {
+        let (t, u) = energies[k];
+        let residual = (t + u) - (t0 + u0) - work[k];
+        ensure(residual.abs() <= tol.abs, || {
+            format!(
+                "energy balance violated at t = {:.3} s: E(t) − E(0) = {:.9e}, ∫ q̇ᵀτ dt = {:.9e} (residual {residual:.3e}, tolerance {:.1e}; T = {t:.6e}, U = {u:.6e})",
+                motion.time[k],
+                (t + u) - (t0 + u0),
+                work[k],
+                tol.abs
+            )
+        })?;
     }
     Ok(())
 }
