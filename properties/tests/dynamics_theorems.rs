@@ -137,3 +137,33 @@ proptest! {
         dynamics::base_parameter_count_is_regressor_rank(&c)?;
     }
 }
+
+/// The energy strategies draw their special cases with real probability: at rest (`q̇ = 0`,
+/// where the power balance is checked to second order, `Ë = q̈ᵀτ`) and without effort
+/// (`τ = 0`), each with probability [`properties::strategies::SPECIAL_CASE_PROBABILITY`],
+/// independently; every other draw is in motion with a non-zero effort. Over 4000 draws
+/// each frequency is within ±0.05 of ¼ (7 standard deviations), and both together (a free
+/// motion from rest) occur.
+#[test]
+fn energy_strategies_draw_rest_and_zero_effort() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    let p = properties::strategies::SPECIAL_CASE_PROBABILITY;
+    let draws = 4000;
+    let mut runner = TestRunner::new(config::theorem(1));
+    let (mut rest, mut free, mut both) = (0usize, 0usize, 0usize);
+    for _ in 0..draws {
+        let c = power_case().new_tree(&mut runner).unwrap().current();
+        let at_rest = c.case.dq.iter().all(|v| *v == 0.0);
+        let no_effort = c.tau.iter().all(|t| *t == 0.0);
+        rest += usize::from(at_rest);
+        free += usize::from(no_effort);
+        both += usize::from(at_rest && no_effort);
+    }
+    let frequency = |k: usize| k as f64 / draws as f64;
+    assert!((frequency(rest) - p).abs() < 0.05, "power_case at rest: {}", frequency(rest));
+    assert!((frequency(free) - p).abs() < 0.05, "power_case with τ = 0: {}", frequency(free));
+    assert!(both > 0, "power_case never draws a free motion from rest");
+    let rest = (0..draws).filter(|_| free_motion_case().new_tree(&mut runner).unwrap().current().dq.iter().all(|v| *v == 0.0)).count();
+    assert!((frequency(rest) - p).abs() < 0.05, "free_motion_case at rest: {}", frequency(rest));
+}

@@ -310,6 +310,75 @@ fn energy_balance_from_rest_rejects_wrong_gravity_and_inertia_but_not_coriolis()
     assert_eq!(falsify(at_rest(), 64, |c| dynamics::energy_balance_along_own_motion(&m, c)), Ok(None), "{m:?} at rest");
 }
 
+/// Plausible mistakes in the energy itself, the model (`M`, `c`, `g`) being the oracle's.
+#[derive(Clone, Copy, Debug)]
+enum WrongEnergy {
+    /// `T = q̇ᵀ M q̇`: the ½ forgotten.
+    KineticWithoutHalf,
+    /// `T = ½ Σ m_i ‖v_ci‖²`: the rotational energy `½ ω_iᵀ I_i ω_i` forgotten.
+    KineticWithoutRotation,
+    /// `U = +Σ m_i g₀ᵀ p_ci`: the sign of the potential energy flipped.
+    PotentialSignFlipped,
+    /// `T` larger by 10⁻⁴ relative (a rounded constant): the tolerance is that tight.
+    KineticOffByOneIn10000,
+}
+
+impl WrongEnergy {
+    const ALL: [WrongEnergy; 4] = [WrongEnergy::KineticWithoutHalf, WrongEnergy::KineticWithoutRotation, WrongEnergy::PotentialSignFlipped, WrongEnergy::KineticOffByOneIn10000];
+}
+
+impl properties::contract::Dynamics for WrongEnergy {
+    fn inertia_matrix(&self, robot: &oracle::dynamics::Robot, q: &[f64]) -> properties::contract::Answer<faer::Mat<f64>> {
+        properties::contract::Dynamics::inertia_matrix(&properties::submissions::Oracle, robot, q)
+    }
+    fn velocity_terms(&self, robot: &oracle::dynamics::Robot, q: &[f64], dq: &[f64]) -> properties::contract::Answer<Vec<f64>> {
+        properties::contract::Dynamics::velocity_terms(&properties::submissions::Oracle, robot, q, dq)
+    }
+    fn gravity_terms(&self, robot: &oracle::dynamics::Robot, q: &[f64]) -> properties::contract::Answer<Vec<f64>> {
+        properties::contract::Dynamics::gravity_terms(&properties::submissions::Oracle, robot, q)
+    }
+    fn energy(&self, robot: &oracle::dynamics::Robot, q: &[f64], dq: &[f64]) -> properties::contract::Answer<(f64, f64)> {
+        let oracle = properties::submissions::Oracle;
+        let (t, u) = oracle.energy(robot, q, dq)?;
+        Ok(match self {
+            WrongEnergy::KineticWithoutHalf => (2.0 * t, u),
+            WrongEnergy::KineticWithoutRotation => {
+                let point_masses = robot.bodies().iter().map(|b| oracle::dynamics::RigidBody { inertia: [[0.0; 3]; 3], ..*b }).collect();
+                (oracle.energy(&oracle::dynamics::Robot::new(robot.chain().clone(), point_masses, robot.gravity())?, q, dq)?.0, u)
+            }
+            WrongEnergy::PotentialSignFlipped => (t, -u),
+            WrongEnergy::KineticOffByOneIn10000 => (t * (1.0 + 1e-4), u),
+        })
+    }
+}
+
+/// A wrong energy with a right model fails both power balances, in motion (`Ė ≠ q̇ᵀτ`) and
+/// from rest (`Ë ≠ q̈ᵀτ`: a wrong `U` changes `gᵀq̈`, a wrong `T` changes `q̈ᵀMq̈`), down
+/// to a kinetic energy off by 10⁻⁴ relative.
+#[test]
+fn power_balance_rejects_wrong_energies_in_motion_and_from_rest() {
+    use proptest::strategy::Strategy;
+    let moving = || power_case().prop_filter("in motion", |c| c.case.dq.iter().any(|v| *v != 0.0));
+    let at_rest = || {
+        power_case().prop_map(|mut c| {
+            c.case.dq.iter_mut().for_each(|v| *v = 0.0);
+            c
+        })
+    };
+    let free_at_rest = || {
+        free_motion_case().prop_map(|mut c| {
+            c.dq.iter_mut().for_each(|v| *v = 0.0);
+            c
+        })
+    };
+    for m in WrongEnergy::ALL {
+        assert_rejected("energy_balance_along_own_motion (in motion)", m, falsify(moving(), CASES, |c| dynamics::energy_balance_along_own_motion(&m, c)));
+        assert_rejected("energy_balance_along_own_motion (at rest)", m, falsify(at_rest(), CASES, |c| dynamics::energy_balance_along_own_motion(&m, c)));
+        assert_rejected("energy_conserved_in_free_motion", m, falsify(free_motion_case(), CASES, |c| dynamics::energy_conserved_in_free_motion(&m, c)));
+        assert_rejected("energy_conserved_in_free_motion (at rest)", m, falsify(free_at_rest(), CASES, |c| dynamics::energy_conserved_in_free_motion(&m, c)));
+    }
+}
+
 /// The theorem that rejects each mutant (exhaustive: a new mutant needs an entry).
 fn killer(m: D) -> (&'static str, DynamicsTheorem) {
     match m {

@@ -368,7 +368,7 @@ fn power_balance<S: Dynamics + ?Sized>(s: &S, r: &Robot, q: &[f64], dq: &[f64], 
         let claim: f64 = dq.iter().zip(tau).map(|(v, t)| v * t).sum();
         ("dE/dt (must equal q̇ᵀτ)", d1, claim, power_scale(dq, tau, &own), 1.5 * eta / h)
     };
-    let tol = Tol::scaled(POWER_RTOL, scale + roundoff / POWER_RTOL).abs;
+    let tol = Tol::scaled(POWER_RTOL, scale).abs + roundoff;
     ensure((stencil - claim).abs() <= tol, || {
         format!(
             "{what}: {stencil:.9e} (five-point difference of the submission's E = T + U along its own motion, step {h:.3e} s), but {claim:.9e} (residual {:.3e}, tolerance {tol:.1e}); q̈ = M⁻¹(τ − c − g) = {ddq:?} at q = {q:?}, q̇ = {dq:?}, τ = {tau:?}",
@@ -409,12 +409,15 @@ fn power_balance<S: Dynamics + ?Sized>(s: &S, r: &Robot, q: &[f64], dq: &[f64], 
 /// Checked: `|stencil − claim| ≤` [`POWER_RTOL`]` · max(P, 1) + ρ`, where
 /// `P = Σ_i |x_i| (|τ_i| + |c_i| + |g_i|)` (`x = q̇` in motion, `x = q̈` at rest) bounds the
 /// terms `xᵀMq̈ = xᵀ(τ − c − g)`, `xᵀc`, `xᵀg` whose sum is the claim, and `ρ` is the
-/// stencil's round-off with `η =` [`ENERGY_ROUNDOFF`]` · (max_k |T_k| + Σ m_i ‖g₀‖ max(‖p_ci‖, 1))`.
-/// On 60 000 cases (seeds 1–20, 1 500 of this check and of
-/// [`energy_conserved_in_free_motion`] each) the largest residual of the oracle and of the
-/// independent implementation was `1.3·10⁻³` of this tolerance at rest and `8·10⁻⁵` in
-/// motion. The `δ⁴` law: at rest with `δ = 10⁻²` it was `0.08`, in motion with `δ = 2·10⁻³`
-/// `6·10⁻⁴` (a factor 14 for a factor 2).
+/// stencil's round-off with `η =` [`ENERGY_ROUNDOFF`]` · (max_k |T_k| + Σ m_i ‖g₀‖ max(‖p_ci‖, 1))`
+/// (`MIDTERM_TOLERANCE` scales the first term only: `ρ` bounds round-off, it is no choice).
+/// On 120 000 cases (seeds 1–20; per seed 1 500 of this check and 1 500 of
+/// [`energy_conserved_in_free_motion`], for the oracle and for the independent
+/// implementation; 30 000 of them at rest) the largest residual was `1.3·10⁻³` of this
+/// tolerance at rest and `7·10⁻⁵` in motion: the truncation, which the tolerance does not
+/// include, stays far below it. The `δ⁴` law, on the same cases: at rest with `δ = 10⁻²`
+/// (`× 3.3`) it was `0.17` (`× 130`; `3.3⁴ = 123`), in motion with `δ = 2·10⁻³` `1.0·10⁻³`
+/// (`× 14.5`; `2⁴ = 16`).
 pub fn energy_balance_along_own_motion<S: Dynamics + ?Sized>(s: &S, c: &PowerCase) -> super::Outcome {
     power_balance(s, &c.case.robot, &c.case.q, &c.case.dq, &c.tau)
 }
