@@ -55,7 +55,7 @@ fn the_oracle_over_the_protocol_scores_100_percent() {
         }
         let seen = per_method.entry(method.clone()).or_default();
         *seen += 1;
-        // The energy checks send ~10⁴ requests of a few methods: validate a sample of each.
+        // Most methods are sent hundreds of times: validate a sample of each.
         if *seen <= 40 {
             let errors = schema.errors("request", &request);
             assert!(errors.is_empty(), "the harness sent a request outside the schema: {errors:?}\n{line}");
@@ -343,6 +343,65 @@ fn the_python_example_gets_its_expected_partial_score() {
     writeln!(replay.stdin.take().unwrap(), "{request}").unwrap();
     let replayed = replay.wait_with_output().unwrap();
     assert_eq!(String::from_utf8_lossy(&replayed.stdout).trim(), reply, "replaying the listed request");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Fails with a clear message when `python3` cannot be run: the Python tests are never
+/// skipped silently.
+fn require_python3() {
+    match Command::new("python3").arg("--version").output() {
+        Ok(out) if out.status.success() => {}
+        Ok(out) => panic!("`python3 --version` failed ({}): the Python submissions cannot be graded; install Python 3 (standard library only) and rerun", out.status),
+        Err(e) => panic!("`python3` cannot be run ({e}): the Python submissions cannot be graded; install Python 3 (standard library only) and rerun"),
+    }
+}
+
+/// `example-submission/python/complete.py` (standard library only) implements every method
+/// of the protocol correctly: graded at a fifth of the default cases it passes every check
+/// (full marks), it is asked every method, and its replies (a sample of each method's)
+/// satisfy `fixtures/protocol.schema.json`.
+#[test]
+fn the_complete_python_submission_scores_full_marks() {
+    require_python3();
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../example-submission/python/complete.py").canonicalize().unwrap();
+    let dir = std::env::temp_dir().join(format!("midterm-complete-py-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (requests, replies) = (dir.join("requests.jsonl"), dir.join("replies.jsonl"));
+    let cmd = format!("tee '{}' | python3 '{}' | tee '{}'", requests.display(), script.display(), replies.display());
+    let out = Command::new(midterm()).args(["grade", "--cmd", &cmd]).env("MIDTERM_CASE_SCALE", "0.2").output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let checks = properties::grade::registry().len();
+    assert!(text.contains(&format!("score 76.0 / 76.0 (100 %): {checks} passed, 0 failed, 0 not implemented, 0 errored")), "{text}");
+
+    let schema = Schema::load("protocol.schema.json");
+    let mut methods: BTreeMap<u64, String> = BTreeMap::new();
+    for line in std::fs::read_to_string(&requests).unwrap().lines() {
+        let request: Value = serde_json::from_str(line).unwrap();
+        let method = request["method"].as_str().unwrap();
+        if method != PROBE {
+            methods.insert(request["id"].as_u64().unwrap(), method.to_string());
+        }
+    }
+    let mut used: Vec<&str> = methods.values().map(String::as_str).collect();
+    used.sort();
+    used.dedup();
+    let mut all = METHODS.to_vec();
+    all.sort();
+    assert_eq!(used, all, "a full grading run asks every method of the protocol");
+    let mut validated: BTreeMap<&str, usize> = BTreeMap::new();
+    for line in std::fs::read_to_string(&replies).unwrap().lines() {
+        let reply: Value = serde_json::from_str(line).unwrap();
+        let Some(method) = reply["id"].as_u64().and_then(|id| methods.get(&id)) else { continue };
+        let seen = validated.entry(method).or_default();
+        *seen += 1;
+        if *seen <= 20 {
+            let mut errors = schema.errors("response", &reply);
+            errors.extend(schema.errors(&format!("{method}.result"), &reply["result"]));
+            assert!(errors.is_empty(), "complete.py's reply to {method} is outside the schema: {errors:?}\n{line}");
+        }
+    }
+    assert_eq!(validated.len(), METHODS.len(), "complete.py answers every method: {validated:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
