@@ -8,3 +8,4 @@ mod schema;
 mod common;
 mod answers;
 mod mixed;
+mod pages;
