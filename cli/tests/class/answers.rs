@@ -6,7 +6,7 @@ use crate::common::{json, run, scratch, workspace};
 /// A class of two answer files — the bundled correct one as `alice.toml`, the bundled
 /// student one as `bob/answers.toml` — and a file that is not an answer file: each gets
 /// its grade (23, 8, 0 errored), grades.csv has the deliverables' columns after the
-/// checks, and each report.txt is the `answers check` table.
+/// checks, each report.txt is the `answers check` table and each feedback page shows it.
 #[test]
 fn answer_files_are_hand_ins_of_a_class() {
     let dir = scratch("answers");
@@ -28,4 +28,8 @@ fn answer_files_are_hand_ins_of_a_class() {
     assert!(carol["tests"][0]["output"].as_str().unwrap().contains("Mass"), "{carol}");
     let report = std::fs::read_to_string(out.join("bob/report.txt")).unwrap();
     assert!(report.contains("ex2_answer_g") && report.contains("should be a term in sin q1 cos q2"), "{report}");
+    // The class pages show an answer file's feedback like a program's.
+    let page = std::fs::read_to_string(out.join("bob/feedback.html")).unwrap();
+    assert!(page.contains("ex2_answer_g") && page.contains("should be a term in sin q1 cos q2"), "{page}");
+    assert!(out.join("summary.html").is_file());
 }
