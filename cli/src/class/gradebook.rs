@@ -41,6 +41,12 @@ fn tests_of(results: &Value) -> BTreeMap<String, (String, f64, String)> {
 /// A message with its numbers replaced by `#`: messages of one kind, at other inputs,
 /// group together.
 fn message_kind(message: &str) -> String {
+    // The method a message starts with (`pseudoinverse: …`, `dynamics.energy: …`) is not
+    // its kind: one child that cannot answer is one reason, whatever it was asked.
+    let message = match message.split_once(": ") {
+        Some((method, rest)) if !method.is_empty() && method.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.') => rest,
+        _ => message,
+    };
     let mut kind = String::with_capacity(message.len());
     let mut in_number = false;
     for c in message.chars() {
@@ -95,8 +101,10 @@ pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), St
             for (_, tests) in &students {
                 *counts.entry(tests.get(*c).map_or("missing".into(), |t| t.0.clone())).or_default() += 1;
             }
+            // Over the students graded by this check (an answer file has no code checks).
             let passed = counts.get("passed").copied().unwrap_or(0);
-            json!({ "check": c, "pass_rate": passed as f64 / n, "counts": counts })
+            let graded = students.len() - counts.get("missing").copied().unwrap_or(0);
+            json!({ "check": c, "pass_rate": if graded > 0 { passed as f64 / graded as f64 } else { 0.0 }, "counts": counts })
         })
         .collect();
     // A reason's students, and the checks it failed (a hand-in that does not compile is
@@ -172,5 +180,6 @@ mod tests {
     fn messages_that_differ_only_in_numbers_are_one_kind() {
         assert_eq!(message_kind("entry (1, 0) is 0.5, expected -0.25e-3"), message_kind("entry (2, 1) is 7, expected 3.0"));
         assert_ne!(message_kind("J q̇_PG ≠ v"), message_kind("not implemented"));
+        assert_eq!(message_kind("clearance: no answer: the child cannot answer"), message_kind("dynamics.energy: no answer: the child cannot answer"));
     }
 }
