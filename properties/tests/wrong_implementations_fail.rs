@@ -154,7 +154,7 @@ fn every_mutant_is_rejected_by_some_theorem() {
 // Dynamics: each mutant of `DynamicsMutant` is rejected by a named theorem.
 // ---------------------------------------------------------------------------------------
 
-use properties::strategies::{energy_case, robot_case, RobotCase};
+use properties::strategies::{free_motion_case, power_case, robot_case, RobotCase};
 use properties::submissions::mutants::DynamicsMutant as D;
 use properties::theorems::dynamics;
 
@@ -263,7 +263,7 @@ fn differential_checks_reject_data_and_convention_mistakes() {
 fn offset_potential_energy_is_self_consistent() {
     let m = D::PotentialEnergyOffset;
     assert_eq!(falsify(robot_case(), CASES, |c| dynamics::gravity_terms_are_potential_gradient(&m, c)), Ok(None));
-    assert_eq!(falsify(robot_case(), 16, |c| dynamics::energy_conserved_in_free_motion(&m, c)), Ok(None));
+    assert_eq!(falsify(free_motion_case(), CASES, |c| dynamics::energy_conserved_in_free_motion(&m, c)), Ok(None));
 }
 
 /// The COM-free model is self-consistent (it is the exact model of another robot): every
@@ -286,10 +286,96 @@ fn com_free_model_is_self_consistent() {
 #[test]
 fn energy_balance_rejects_inconsistent_models() {
     for m in [D::CoriolisSignFlipped, D::GravitySignFlipped, D::DiagonalInertiaMatrix] {
-        assert_dynamics_rejected("energy_balance_along_simulated_motion", m, falsify(energy_case(), 64, |c| dynamics::energy_balance_along_simulated_motion(&m, c)));
+        assert_dynamics_rejected("energy_balance_along_own_motion", m, falsify(power_case(), 64, |c| dynamics::energy_balance_along_own_motion(&m, c)));
+        assert_dynamics_rejected("energy_conserved_in_free_motion", m, falsify(free_motion_case(), 64, |c| dynamics::energy_conserved_in_free_motion(&m, c)));
     }
-    for m in [D::CoriolisSignFlipped, D::GravitySignFlipped] {
-        assert_dynamics_rejected("energy_conserved_in_free_motion", m, falsify(robot_case(), 64, |c| dynamics::energy_conserved_in_free_motion(&m, c)));
+}
+
+/// From rest the balance is checked to second order (`Ë = q̈ᵀτ`), which can fail too: a
+/// wrong `g` or `M` changes `q̈ = M⁻¹(τ − g)` there, while the Coriolis terms vanish at rest
+/// and their sign cannot matter.
+#[test]
+fn energy_balance_from_rest_rejects_wrong_gravity_and_inertia_but_not_coriolis() {
+    use proptest::strategy::Strategy;
+    let at_rest = || {
+        power_case().prop_map(|mut c| {
+            c.case.dq.iter_mut().for_each(|v| *v = 0.0);
+            c
+        })
+    };
+    for m in [D::GravitySignFlipped, D::DiagonalInertiaMatrix] {
+        assert_dynamics_rejected("energy_balance_along_own_motion (at rest)", m, falsify(at_rest(), 64, |c| dynamics::energy_balance_along_own_motion(&m, c)));
+    }
+    let m = D::CoriolisSignFlipped;
+    assert_eq!(falsify(at_rest(), 64, |c| dynamics::energy_balance_along_own_motion(&m, c)), Ok(None), "{m:?} at rest");
+}
+
+/// Plausible mistakes in the energy itself, the model (`M`, `c`, `g`) being the oracle's.
+#[derive(Clone, Copy, Debug)]
+enum WrongEnergy {
+    /// `T = q̇ᵀ M q̇`: the ½ forgotten.
+    KineticWithoutHalf,
+    /// `T = ½ Σ m_i ‖v_ci‖²`: the rotational energy `½ ω_iᵀ I_i ω_i` forgotten.
+    KineticWithoutRotation,
+    /// `U = +Σ m_i g₀ᵀ p_ci`: the sign of the potential energy flipped.
+    PotentialSignFlipped,
+    /// `T` larger by 10⁻⁴ relative (a rounded constant): the tolerance is that tight.
+    KineticOffByOneIn10000,
+}
+
+impl WrongEnergy {
+    const ALL: [WrongEnergy; 4] = [WrongEnergy::KineticWithoutHalf, WrongEnergy::KineticWithoutRotation, WrongEnergy::PotentialSignFlipped, WrongEnergy::KineticOffByOneIn10000];
+}
+
+impl properties::contract::Dynamics for WrongEnergy {
+    fn inertia_matrix(&self, robot: &oracle::dynamics::Robot, q: &[f64]) -> properties::contract::Answer<faer::Mat<f64>> {
+        properties::contract::Dynamics::inertia_matrix(&properties::submissions::Oracle, robot, q)
+    }
+    fn velocity_terms(&self, robot: &oracle::dynamics::Robot, q: &[f64], dq: &[f64]) -> properties::contract::Answer<Vec<f64>> {
+        properties::contract::Dynamics::velocity_terms(&properties::submissions::Oracle, robot, q, dq)
+    }
+    fn gravity_terms(&self, robot: &oracle::dynamics::Robot, q: &[f64]) -> properties::contract::Answer<Vec<f64>> {
+        properties::contract::Dynamics::gravity_terms(&properties::submissions::Oracle, robot, q)
+    }
+    fn energy(&self, robot: &oracle::dynamics::Robot, q: &[f64], dq: &[f64]) -> properties::contract::Answer<(f64, f64)> {
+        let oracle = properties::submissions::Oracle;
+        let (t, u) = oracle.energy(robot, q, dq)?;
+        Ok(match self {
+            WrongEnergy::KineticWithoutHalf => (2.0 * t, u),
+            WrongEnergy::KineticWithoutRotation => {
+                let point_masses = robot.bodies().iter().map(|b| oracle::dynamics::RigidBody { inertia: [[0.0; 3]; 3], ..*b }).collect();
+                (oracle.energy(&oracle::dynamics::Robot::new(robot.chain().clone(), point_masses, robot.gravity())?, q, dq)?.0, u)
+            }
+            WrongEnergy::PotentialSignFlipped => (t, -u),
+            WrongEnergy::KineticOffByOneIn10000 => (t * (1.0 + 1e-4), u),
+        })
+    }
+}
+
+/// A wrong energy with a right model fails both power balances, in motion (`Ė ≠ q̇ᵀτ`) and
+/// from rest (`Ë ≠ q̈ᵀτ`: a wrong `U` changes `gᵀq̈`, a wrong `T` changes `q̈ᵀMq̈`), down
+/// to a kinetic energy off by 10⁻⁴ relative.
+#[test]
+fn power_balance_rejects_wrong_energies_in_motion_and_from_rest() {
+    use proptest::strategy::Strategy;
+    let moving = || power_case().prop_filter("in motion", |c| c.case.dq.iter().any(|v| *v != 0.0));
+    let at_rest = || {
+        power_case().prop_map(|mut c| {
+            c.case.dq.iter_mut().for_each(|v| *v = 0.0);
+            c
+        })
+    };
+    let free_at_rest = || {
+        free_motion_case().prop_map(|mut c| {
+            c.dq.iter_mut().for_each(|v| *v = 0.0);
+            c
+        })
+    };
+    for m in WrongEnergy::ALL {
+        assert_rejected("energy_balance_along_own_motion (in motion)", m, falsify(moving(), CASES, |c| dynamics::energy_balance_along_own_motion(&m, c)));
+        assert_rejected("energy_balance_along_own_motion (at rest)", m, falsify(at_rest(), CASES, |c| dynamics::energy_balance_along_own_motion(&m, c)));
+        assert_rejected("energy_conserved_in_free_motion", m, falsify(free_motion_case(), CASES, |c| dynamics::energy_conserved_in_free_motion(&m, c)));
+        assert_rejected("energy_conserved_in_free_motion (at rest)", m, falsify(free_at_rest(), CASES, |c| dynamics::energy_conserved_in_free_motion(&m, c)));
     }
 }
 

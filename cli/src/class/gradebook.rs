@@ -1,7 +1,8 @@
 //! The class's outputs, from each student's `results.json` (Gradescope's format, as
 //! `midterm grade --results` writes it):
 //! - `grades.csv`: student, language, outcome, total, maximum, then the points of each
-//!   check (columns in the registry's order);
+//!   check (columns in the registry's order; then the deliverables of answer files, if
+//!   the class has any);
 //! - `summary.json`: the pass rate per check, the most common failure reasons grouped by
 //!   status and message kind (numbers masked; most students first, with the number of check
 //!   results and the checks), the score distribution (ten bins of the percentage), and the
@@ -40,6 +41,12 @@ fn tests_of(results: &Value) -> BTreeMap<String, (String, f64, String)> {
 /// A message with its numbers replaced by `#`: messages of one kind, at other inputs,
 /// group together.
 fn message_kind(message: &str) -> String {
+    // The method a message starts with (`pseudoinverse: …`, `dynamics.energy: …`) is not
+    // its kind: one child that cannot answer is one reason, whatever it was asked.
+    let message = match message.split_once(": ") {
+        Some((method, rest)) if !method.is_empty() && method.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.') => rest,
+        _ => message,
+    };
     let mut kind = String::with_capacity(message.len());
     let mut in_number = false;
     for c in message.chars() {
@@ -70,9 +77,14 @@ fn csv_field(s: &str) -> String {
 /// Writes `grades.csv`, `summary.json` and the pages (`summary.html`, each student's
 /// `feedback.html`, [`super::html`]) into `out`.
 pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), String> {
-    let checks: Vec<&'static str> = properties::grade::registry().iter().map(|c| c.name).collect();
+    let mut checks: Vec<&'static str> = properties::grade::registry().iter().map(|c| c.name).collect();
     let students: Vec<(&Record, BTreeMap<String, (String, f64, String)>)> =
         records.iter().map(|r| read_results(&out.join(&r.id).join("results.json")).map(|v| (r, tests_of(&v)))).collect::<Result<_, _>>()?;
+    // Answer files (`properties::answers`) in the class: their deliverables' columns after the checks.
+    let answers = properties::answers::deliverable_names();
+    if students.iter().any(|(_, t)| answers.iter().any(|a| t.contains_key(*a))) {
+        checks.extend(answers);
+    }
 
     let mut csv = format!("student,language,outcome,total,max,{}\n", checks.join(","));
     for (r, tests) in &students {
@@ -89,8 +101,10 @@ pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), St
             for (_, tests) in &students {
                 *counts.entry(tests.get(*c).map_or("missing".into(), |t| t.0.clone())).or_default() += 1;
             }
+            // Over the students graded by this check (an answer file has no code checks).
             let passed = counts.get("passed").copied().unwrap_or(0);
-            json!({ "check": c, "pass_rate": passed as f64 / n, "counts": counts })
+            let graded = students.len() - counts.get("missing").copied().unwrap_or(0);
+            json!({ "check": c, "pass_rate": if graded > 0 { passed as f64 / graded as f64 } else { 0.0 }, "counts": counts })
         })
         .collect();
     // A reason's students, and the checks it failed (a hand-in that does not compile is
@@ -166,5 +180,6 @@ mod tests {
     fn messages_that_differ_only_in_numbers_are_one_kind() {
         assert_eq!(message_kind("entry (1, 0) is 0.5, expected -0.25e-3"), message_kind("entry (2, 1) is 7, expected 3.0"));
         assert_ne!(message_kind("J q̇_PG ≠ v"), message_kind("not implemented"));
+        assert_eq!(message_kind("clearance: no answer: the child cannot answer"), message_kind("dynamics.energy: no answer: the child cannot answer"));
     }
 }

@@ -6,6 +6,7 @@
 #[path = "../../../properties/tests/common/schema.rs"]
 mod schema;
 mod common;
+mod answers;
 mod mixed;
 mod pages;
 mod platforms;
