@@ -290,9 +290,10 @@ fn rust_available() -> Result<(), String> {
 }
 
 /// The hand-in in a platform's submission folder `dir`: the folder itself if it is one
-/// (`submission.toml`, a crate, a folder with `main.py`); a flat upload of a crate's files
-/// (`Cargo.toml` and `.rs` files side by side, as a file upload gives them), laid out again
-/// under `work`; a lone `.py` file; or the one folder inside `dir` (a zipped folder).
+/// (`submission.toml`, a crate, a folder with `main.py` or `answers.toml`); a flat upload
+/// of a crate's files (`Cargo.toml` and `.rs` files side by side, as a file upload gives
+/// them), laid out again under `work`; a lone `.py` file; a lone `.toml` answer file; or
+/// the one folder inside `dir` (a zipped folder).
 pub fn find_handin(dir: &Path, work: &Path) -> Result<Handin, String> {
     if !dir.is_dir() {
         return Err(format!("there is no submission folder {} (nothing was handed in)", dir.display()));
@@ -317,19 +318,23 @@ pub fn find_handin(dir: &Path, work: &Path) -> Result<Handin, String> {
     if has("Cargo.toml") && !dir.join("src").is_dir() && files.iter().any(|f| f.ends_with(".rs")) {
         return handin::read(&flat_crate(dir, &files, &work.join("crate"))?);
     }
-    if has("submission.toml") || has("Cargo.toml") || has("main.py") {
+    if has("submission.toml") || has("Cargo.toml") || has("main.py") || has("answers.toml") {
         return handin::read(dir);
     }
     let python: Vec<&String> = files.iter().filter(|f| f.ends_with(".py")).collect();
     if python.len() == 1 {
         return handin::read(&dir.join(python[0]));
     }
+    let answers: Vec<&String> = files.iter().filter(|f| f.ends_with(".toml")).collect();
+    if python.is_empty() && answers.len() == 1 {
+        return handin::read(&dir.join(answers[0]));
+    }
     if files.is_empty() && folders.len() == 1 {
         return find_handin(&dir.join(&folders[0]), work);
     }
     let found: Vec<String> = folders.iter().map(|f| format!("{f}/")).chain(files.iter().cloned()).collect();
     Err(format!(
-        "no hand-in in the submission: expected a Python program (one .py file, or main.py), a Rust crate (Cargo.toml with src/, or Cargo.toml, lib.rs and the tests file with the grade! line), or a submission.toml; found {}",
+        "no hand-in in the submission: expected a Python program (one .py file, or main.py), a Rust crate (Cargo.toml with src/, or Cargo.toml, lib.rs and the tests file with the grade! line), an answer file (one .toml file, or answers.toml), or a submission.toml; found {}",
         if found.is_empty() { "no file at all".to_string() } else { found.join(", ") }
     ))
 }
@@ -361,6 +366,7 @@ pub fn describe(handin: &Handin) -> String {
         Kind::Program { language, .. } if language == "python" => format!("a Python program ({name})"),
         Kind::Program { language, .. } if language == "program" => format!("a program ({name}/submission.toml)"),
         Kind::Program { language, .. } => format!("a {language} program ({name}/submission.toml)"),
+        Kind::Answers { .. } => format!("an answer file ({name})"),
     }
 }
 
@@ -419,6 +425,11 @@ mod tests {
         let h = find_handin(&flat, &work).unwrap();
         assert!(work.join("crate/src/lib.rs").is_file() && work.join("crate/tests/grade.rs").is_file());
         assert_eq!(h.kind, Kind::Rust { package: "x".into(), library: "x".into(), submission: "x::S".into(), contracts: vec!["Redundancy".into()] });
+
+        let answers = dir.join("e");
+        std::fs::create_dir_all(&answers).unwrap();
+        std::fs::write(answers.join("mine.toml"), "").unwrap();
+        assert!(matches!(find_handin(&answers, &work).unwrap().kind, Kind::Answers { .. }));
 
         let empty = dir.join("d");
         std::fs::create_dir_all(&empty).unwrap();

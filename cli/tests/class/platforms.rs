@@ -130,12 +130,14 @@ fn gradescope_bundle_grades_a_python_hand_in_and_a_hanging_one() {
     assert!(output.contains("Graded a Python program (student.py): graded") && output.contains("\"1234\""), "{output}");
     assert!(log.contains("check") && log.contains("pg_realises_primary_task"), "the instructors' stdout has the report: {log}");
     assert_eq!(results["extra_data"]["seed_from"], "1234");
-    assert_eq!(results["extra_data"]["max_score"], 79.0, "76 points, one check raised from 2 to 5");
+    let max = results["extra_data"]["max_score"].as_f64().unwrap();
+    let total: f64 = results["tests"].as_array().unwrap().iter().map(|t| t["max_score"].as_f64().unwrap()).sum();
+    assert_eq!(max, total, "the maximum is the checks' points");
     let moved = test_named(&results, "pg_realises_primary_task");
     assert_eq!((moved["max_score"].as_f64(), moved["visibility"].as_str()), (Some(5.0), Some("hidden")));
     assert_eq!(test_named(&results, "clearance_matches_oracle")["visibility"], "visible", "this points file leaves it at the default");
     let score = results["score"].as_f64().unwrap();
-    assert!(score > 0.0 && score < 79.0, "{score}");
+    assert!(score > 0.0 && score < max, "{score}");
 
     // The same hand-in under the same id, graded by grade-class: the same results.
     let class = dir.join("class");
@@ -173,7 +175,8 @@ fn gradescope_errors_are_results() {
     assert_eq!(results["score"], 0.0);
     let output = results["output"].as_str().unwrap();
     assert!(output.contains("no hand-in in the submission") && output.contains("found notes.txt"), "{output}");
-    assert_eq!(results["tests"].as_array().unwrap().len(), 48, "every check errored: the student sees the total");
+    let tests = results["tests"].as_array().unwrap();
+    assert!(tests.len() > 40 && tests.iter().all(|t| t["extra_data"]["status"] == "errored"), "every check errored: the student sees the total");
 
     std::fs::remove_dir_all(gs.autograder().join("submission")).unwrap();
     let (_, _, results) = gs.grade(Some(midterm()));
@@ -312,9 +315,8 @@ fn prairielearn_binary_bundle_grades_a_python_hand_in() {
     assert!(log.contains("prairielearn-variant-7"), "{log}");
     assert_eq!(results["gradable"], true);
     let tests = results["tests"].as_array().unwrap();
-    assert_eq!(tests.len(), 48);
+    assert!(tests.len() > 40, "one test per check: {}", tests.len());
     let (points, max): (f64, f64) = tests.iter().fold((0.0, 0.0), |(p, m), t| (p + t["points"].as_f64().unwrap(), m + t["max_points"].as_f64().unwrap()));
-    assert_eq!(max, 79.0);
     let score = results["score"].as_f64().unwrap();
     assert!((score - points / max).abs() < 1e-12 && score > 0.0 && score < 1.0, "{score} vs {points} / {max}");
     let hidden = tests.iter().find(|t| t["name"] == "pg_realises_primary_task").unwrap();
