@@ -1,7 +1,7 @@
 //! `midterm grade-class` and the platform bundles end to end, on classes built from the
-//! repository's own hand-ins (`common`). Tests that build Rust hand-ins are `#[ignore]`d in
-//! the plain `cargo test` (they compile a runner in the release profile) and run by
-//! `.ci/class` after the release build.
+//! repository's own hand-ins (`common`). The tests that build Rust hand-ins (a runner in the
+//! release profile) or render pages in Chromium are compiled with the feature `slow-tests`
+//! only: `.ci/class` runs them after the release build, with Chromium installed.
 
 #[path = "../../../properties/tests/common/schema.rs"]
 mod schema;

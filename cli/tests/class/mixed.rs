@@ -228,7 +228,7 @@ fn an_entry_that_is_no_handin_or_a_duplicate_id_is_an_error_naming_it() {
 /// feedback, and a crate that aborts in one method loses only its own checks; the build
 /// times are reported.
 #[test]
-#[ignore = "builds Rust hand-ins in the release profile: .ci/class"]
+#[cfg(feature = "slow-tests")]
 fn a_mixed_class_with_rust_crates_gets_the_expected_grades() {
     let dir = scratch("rust");
     let (class, out) = (dir.join("in"), dir.join("out"));

@@ -5,10 +5,7 @@
 use super::common;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::os::unix::process::CommandExt as _;
-use std::process::{Command, Stdio};
 use std::sync::OnceLock;
-use std::time::{Duration, Instant};
 
 /// The hostile hand-in: its student id, its language and what its program writes to
 /// stderr (which lands in every check's message) are all markup.
@@ -178,120 +175,128 @@ fn hand_ins_whose_results_are_reused_get_their_pages_too() {
     assert!(class_page.contains("<td>graded <span class=\"muted\">(cached)</span></td>") && class_page.contains("<td>errored <span class=\"muted\">(cached)</span></td>"));
 }
 
-/// Chromium on PATH; a test that needs it fails without it (never skips).
-fn chromium() -> PathBuf {
-    std::env::var_os("PATH")
-        .into_iter()
-        .flat_map(|path| std::env::split_paths(&path).collect::<Vec<_>>())
-        .map(|dir| dir.join("chromium"))
-        .find(|candidate| candidate.is_file())
-        .unwrap_or_else(|| panic!("`chromium` is not on PATH: run .ci/class, which installs Debian's chromium package (apt-get install chromium)"))
-}
+/// What headless Chromium renders (feature `slow-tests`: `.ci/class` installs Chromium).
+#[cfg(feature = "slow-tests")]
+mod rendered {
+    use super::*;
+    use std::os::unix::process::CommandExt as _;
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
 
-/// A `file://` URL of `path`, each segment percent-encoded.
-fn file_url(path: &Path) -> String {
-    let path = std::path::absolute(path).unwrap();
-    let segments: Vec<String> = path.iter().skip(1).map(|s| url_segment(&s.to_string_lossy())).collect();
-    format!("file:///{}", segments.join("/"))
-}
+    /// Chromium on PATH; a test that needs it fails without it (never skips).
+    fn chromium() -> PathBuf {
+        std::env::var_os("PATH")
+            .into_iter()
+            .flat_map(|path| std::env::split_paths(&path).collect::<Vec<_>>())
+            .map(|dir| dir.join("chromium"))
+            .find(|candidate| candidate.is_file())
+            .unwrap_or_else(|| panic!("`chromium` is not on PATH: run .ci/class, which installs Debian's chromium package (apt-get install chromium)"))
+    }
 
-/// Runs headless Chromium with `args` then `url`, within two minutes; its stdout (through
-/// a file: a pipe left unread while waiting would fill up and stall it).
-fn headless(args: &[&str], url: &str, profile: &Path) -> String {
-    let stdout_path = profile.with_extension("stdout");
-    let stdout = std::fs::File::create(&stdout_path).unwrap();
-    let mut child = Command::new(chromium())
-        // Its own process group: on a time-out, its helpers go with it.
-        .process_group(0)
-        .args(["--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--no-first-run"])
-        .arg(format!("--user-data-dir={}", profile.display()))
-        .args(args)
-        .arg(url)
-        .stdin(Stdio::null())
-        .stdout(stdout)
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("chromium starts");
-    let deadline = Instant::now() + Duration::from_secs(120);
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break status;
+    /// A `file://` URL of `path`, each segment percent-encoded.
+    fn file_url(path: &Path) -> String {
+        let path = std::path::absolute(path).unwrap();
+        let segments: Vec<String> = path.iter().skip(1).map(|s| url_segment(&s.to_string_lossy())).collect();
+        format!("file:///{}", segments.join("/"))
+    }
+
+    /// Runs headless Chromium with `args` then `url`, within two minutes; its stdout (through
+    /// a file: a pipe left unread while waiting would fill up and stall it).
+    fn headless(args: &[&str], url: &str, profile: &Path) -> String {
+        let stdout_path = profile.with_extension("stdout");
+        let stdout = std::fs::File::create(&stdout_path).unwrap();
+        let mut child = Command::new(chromium())
+            // Its own process group: on a time-out, its helpers go with it.
+            .process_group(0)
+            .args(["--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--no-first-run"])
+            .arg(format!("--user-data-dir={}", profile.display()))
+            .args(args)
+            .arg(url)
+            .stdin(Stdio::null())
+            .stdout(stdout)
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("chromium starts");
+        let deadline = Instant::now() + Duration::from_secs(120);
+        let status = loop {
+            if let Some(status) = child.try_wait().unwrap() {
+                break status;
+            }
+            if Instant::now() > deadline {
+                let _ = Command::new("kill").args(["-KILL", "--", &format!("-{}", child.id())]).status();
+                let _ = child.wait();
+                panic!("chromium did not render {url} within 120 s");
+            }
+            std::thread::sleep(Duration::from_millis(100));
+        };
+        assert!(status.success(), "chromium failed on {url}: {status}");
+        read(&stdout_path)
+    }
+
+    /// The size of a PNG file (its IHDR), and the file's length.
+    fn png_size(path: &Path) -> (u32, u32, usize) {
+        let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("no screenshot {}: {e}", path.display()));
+        assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n") && &bytes[12..16] == b"IHDR", "{} is not a PNG", path.display());
+        let be = |i: usize| u32::from_be_bytes(bytes[i..i + 4].try_into().unwrap());
+        (be(16), be(20), bytes.len())
+    }
+
+    #[test]
+    fn chromium_renders_the_summary_and_a_feedback_page() {
+        let chromium = chromium();
+        let (_, out) = graded();
+        let profile = out.with_file_name("chromium-profile");
+        let summary = common::json(&out.join("summary.json"));
+        let alice = summary["records"].as_array().unwrap().iter().find(|r| r["id"] == "alice").unwrap();
+        let alice_total = format!("{} / {}", points(alice["score"].as_f64().unwrap()), points(alice["max_score"].as_f64().unwrap()));
+        eprintln!("rendering with {}", chromium.display());
+
+        // The class page as the browser parsed it: both charts, every check, a link per student.
+        let dom = headless(&["--dump-dom"], &file_url(&out.join("summary.html")), &profile);
+        assert!(dom.contains("<svg class=\"chart histogram\"") && dom.contains("<svg class=\"chart pass-rates\""), "no charts in the rendered summary:\n{dom}");
+        assert_eq!(dom.matches("<rect class=\"bin\"").count(), 10, "the histogram's bins");
+        let checks = summary["checks"].as_array().unwrap();
+        assert_eq!(dom.matches("<g class=\"check-bar\">").count(), checks.len(), "one bar per check");
+        assert!(dom.matches("<rect class=\"passed\"").count() > 0 && dom.contains("<rect class=\"errored\""), "the bars' parts");
+        for check in checks {
+            assert!(dom.contains(check["check"].as_str().unwrap()), "{} is not on the rendered summary", check["check"]);
         }
-        if Instant::now() > deadline {
-            let _ = Command::new("kill").args(["-KILL", "--", &format!("-{}", child.id())]).status();
-            let _ = child.wait();
-            panic!("chromium did not render {url} within 120 s");
+        for record in summary["records"].as_array().unwrap() {
+            let id = record["id"].as_str().unwrap();
+            assert!(dom.contains(&format!("href=\"{}/feedback.html\"", url_segment(id))), "no link to {id}'s page");
         }
-        std::thread::sleep(Duration::from_millis(100));
-    };
-    assert!(status.success(), "chromium failed on {url}: {status}");
-    read(&stdout_path)
-}
+        assert!(dom.contains(&alice_total), "alice's total is not on the rendered summary");
+        // The hostile text is text: no element of its own.
+        assert!(!dom.contains("<img") && !dom.contains("<script") && dom.contains("mallory&lt;img src=x onerror=alert(1)&gt; #1"), "the hostile id is not escaped in the rendered summary");
 
-/// The size of a PNG file (its IHDR), and the file's length.
-fn png_size(path: &Path) -> (u32, u32, usize) {
-    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("no screenshot {}: {e}", path.display()));
-    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n") && &bytes[12..16] == b"IHDR", "{} is not a PNG", path.display());
-    let be = |i: usize| u32::from_be_bytes(bytes[i..i + 4].try_into().unwrap());
-    (be(16), be(20), bytes.len())
-}
+        // A student's page: the total, the failing checks in full with a figure.
+        let dom = headless(&["--dump-dom"], &file_url(&out.join("alice/feedback.html")), &profile);
+        assert!(dom.contains(&format!("<strong id=\"total\">{alice_total}</strong>")), "alice's total is not on her rendered page");
+        let results = common::json(&out.join("alice/results.json"));
+        for test in tests_of(&results) {
+            assert!(dom.contains(&format!("<code>{}</code>", test["name"].as_str().unwrap())), "{} is not on alice's rendered page", test["name"]);
+        }
+        assert!(dom.contains("<section class=\"check failed\"") && dom.contains("<section class=\"check not-implemented\""));
+        assert!(dom.contains("<figure>") && dom.contains("<polyline"), "no figure on alice's rendered page");
+        let dom = headless(&["--dump-dom"], &file_url(&out.join(MALLORY).join("feedback.html")), &profile);
+        assert!(!dom.contains("<script") && !dom.contains("<img") && dom.contains("&lt;script&gt;alert(\"stderr\")&lt;/script&gt; &amp; more"), "the hostile stderr is not escaped on the rendered page");
 
-#[test]
-#[ignore = "needs chromium: .ci/class"]
-fn chromium_renders_the_summary_and_a_feedback_page() {
-    let chromium = chromium();
-    let (_, out) = graded();
-    let profile = out.with_file_name("chromium-profile");
-    let summary = common::json(&out.join("summary.json"));
-    let alice = summary["records"].as_array().unwrap().iter().find(|r| r["id"] == "alice").unwrap();
-    let alice_total = format!("{} / {}", points(alice["score"].as_f64().unwrap()), points(alice["max_score"].as_f64().unwrap()));
-    eprintln!("rendering with {}", chromium.display());
-
-    // The class page as the browser parsed it: both charts, every check, a link per student.
-    let dom = headless(&["--dump-dom"], &file_url(&out.join("summary.html")), &profile);
-    assert!(dom.contains("<svg class=\"chart histogram\"") && dom.contains("<svg class=\"chart pass-rates\""), "no charts in the rendered summary:\n{dom}");
-    assert_eq!(dom.matches("<rect class=\"bin\"").count(), 10, "the histogram's bins");
-    let checks = summary["checks"].as_array().unwrap();
-    assert_eq!(dom.matches("<g class=\"check-bar\">").count(), checks.len(), "one bar per check");
-    assert!(dom.matches("<rect class=\"passed\"").count() > 0 && dom.contains("<rect class=\"errored\""), "the bars' parts");
-    for check in checks {
-        assert!(dom.contains(check["check"].as_str().unwrap()), "{} is not on the rendered summary", check["check"]);
-    }
-    for record in summary["records"].as_array().unwrap() {
-        let id = record["id"].as_str().unwrap();
-        assert!(dom.contains(&format!("href=\"{}/feedback.html\"", url_segment(id))), "no link to {id}'s page");
-    }
-    assert!(dom.contains(&alice_total), "alice's total is not on the rendered summary");
-    // The hostile text is text: no element of its own.
-    assert!(!dom.contains("<img") && !dom.contains("<script") && dom.contains("mallory&lt;img src=x onerror=alert(1)&gt; #1"), "the hostile id is not escaped in the rendered summary");
-
-    // A student's page: the total, the failing checks in full with a figure.
-    let dom = headless(&["--dump-dom"], &file_url(&out.join("alice/feedback.html")), &profile);
-    assert!(dom.contains(&format!("<strong id=\"total\">{alice_total}</strong>")), "alice's total is not on her rendered page");
-    let results = common::json(&out.join("alice/results.json"));
-    for test in tests_of(&results) {
-        assert!(dom.contains(&format!("<code>{}</code>", test["name"].as_str().unwrap())), "{} is not on alice's rendered page", test["name"]);
-    }
-    assert!(dom.contains("<section class=\"check failed\"") && dom.contains("<section class=\"check not-implemented\""));
-    assert!(dom.contains("<figure>") && dom.contains("<polyline"), "no figure on alice's rendered page");
-    let dom = headless(&["--dump-dom"], &file_url(&out.join(MALLORY).join("feedback.html")), &profile);
-    assert!(!dom.contains("<script") && !dom.contains("<img") && dom.contains("&lt;script&gt;alert(\"stderr\")&lt;/script&gt; &amp; more"), "the hostile stderr is not escaped on the rendered page");
-
-    // What a person sees: screenshots of both pages, far from a blank page's.
-    let blank = out.with_file_name("blank.html");
-    std::fs::write(&blank, "<!DOCTYPE html><html><body></body></html>").unwrap();
-    let shots = out.with_file_name("screenshots");
-    std::fs::create_dir_all(&shots).unwrap();
-    let shoot = |page: &Path, name: &str| {
-        let png = shots.join(name);
-        let _ = std::fs::remove_file(&png);
-        headless(&["--window-size=1000,1400", &format!("--screenshot={}", png.display())], &file_url(page), &profile);
-        png_size(&png)
-    };
-    let (_, _, blank_bytes) = shoot(&blank, "blank.png");
-    for (page, name) in [(out.join("summary.html"), "summary.png"), (out.join("alice/feedback.html"), "alice.png")] {
-        let (width, height, bytes) = shoot(&page, name);
-        assert_eq!((width, height), (1000, 1400), "{name}'s size");
-        assert!(bytes > 5 * blank_bytes, "{name} looks blank: {bytes} bytes against {blank_bytes} for a blank page (see {})", shots.display());
+        // What a person sees: screenshots of both pages, far from a blank page's.
+        let blank = out.with_file_name("blank.html");
+        std::fs::write(&blank, "<!DOCTYPE html><html><body></body></html>").unwrap();
+        let shots = out.with_file_name("screenshots");
+        std::fs::create_dir_all(&shots).unwrap();
+        let shoot = |page: &Path, name: &str| {
+            let png = shots.join(name);
+            let _ = std::fs::remove_file(&png);
+            headless(&["--window-size=1000,1400", &format!("--screenshot={}", png.display())], &file_url(page), &profile);
+            png_size(&png)
+        };
+        let (_, _, blank_bytes) = shoot(&blank, "blank.png");
+        for (page, name) in [(out.join("summary.html"), "summary.png"), (out.join("alice/feedback.html"), "alice.png")] {
+            let (width, height, bytes) = shoot(&page, name);
+            assert_eq!((width, height), (1000, 1400), "{name}'s size");
+            assert!(bytes > 5 * blank_bytes, "{name} looks blank: {bytes} bytes against {blank_bytes} for a blank page (see {})", shots.display());
+        }
     }
 }

@@ -333,7 +333,7 @@ fn prairielearn_binary_bundle_grades_a_python_hand_in() {
 /// A Rust crate is built into a runner and graded; one that does not compile scores 0 on
 /// Gradescope with the compiler's errors in every check's output.
 #[test]
-#[ignore = "builds Rust hand-ins: .ci/class"]
+#[cfg(feature = "slow-tests")]
 fn gradescope_bundle_grades_rust_hand_ins() {
     let build = common::rust_build_args();
     let options: Vec<&str> = FAST.iter().copied().chain(build.iter().map(String::as_str)).collect();
@@ -363,7 +363,7 @@ fn gradescope_bundle_grades_rust_hand_ins() {
 /// On PrairieLearn a crate is uploaded as flat files (Cargo.toml, lib.rs, grade.rs) and laid
 /// out again; one that does not compile is not gradable, with the compiler's errors.
 #[test]
-#[ignore = "builds Rust hand-ins: .ci/class"]
+#[cfg(feature = "slow-tests")]
 fn prairielearn_bundle_grades_rust_hand_ins() {
     let build = common::rust_build_args();
     let options: Vec<&str> = ["--image", "example/midterm-grader"].into_iter().chain(FAST.iter().copied()).chain(build.iter().map(String::as_str)).collect();
