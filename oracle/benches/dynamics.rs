@@ -13,6 +13,20 @@
 //! `cargo bench -p midterm-oracle -- <filter>` measures only the rows whose label contains
 //! `<filter>`. Without `--bench` on the command line (e.g. `cargo test --benches`) every
 //! closure runs once, as a smoke test.
+//!
+//! **Side by side with Pinocchio** (optional, for those who built its C++ benchmark with
+//! `../shared/pinocchio-bench/build.sh`):
+//!
+//! ```text
+//! cargo bench -p midterm-oracle -- --vs-pinocchio /tmp/pinocchio-bench [--robots DIR] [--rounds N]
+//! ```
+//!
+//! reads the robots of `DIR` (default `../shared/pinocchio-bench`: `puma560.txt`,
+//! `random30r.txt`, the text format of that folder's README), and for each of `N` rounds
+//! (default 5) runs the Pinocchio binary on each robot and measures the same quantities of
+//! the oracle on the same robot, alternating which goes first. It prints the medians over
+//! the rounds and the median over the rounds of the per-round ratio oracle/Pinocchio, in
+//! the layout of the README's table, with the 1-minute load average before and after.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -24,7 +38,10 @@ use oracle::dynamics::{
 };
 use oracle::kinematics::jacobian;
 use oracle::spec::RobotSpec;
+use oracle::chain::DhLink;
+use oracle::dynamics::RigidBody;
 use std::hint::black_box;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// Warm-up time per measurement (caches, branch predictors, CPU frequency).
@@ -126,6 +143,9 @@ fn format_ns(ns: f64) -> String {
 fn main() {
     oracle::init();
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if let Some(k) = args.iter().position(|a| a == "--vs-pinocchio") {
+        return vs_pinocchio(&args, k);
+    }
     let measuring = args.iter().any(|a| a == "--bench");
     let filter = args.iter().find(|a| !a.starts_with('-')).cloned();
 
@@ -236,6 +256,12 @@ fn main() {
             None,
             move || jacobian(robot.chain(), black_box(q)),
         ));
+        rows.push(bench(
+            "g(q) `gravity_terms`, random nR",
+            robot.dof(),
+            None,
+            move || gravity_terms(robot, black_box(q)),
+        ));
     }
 
     if let Some(f) = &filter {
@@ -291,4 +317,194 @@ fn main() {
     if !missed.is_empty() {
         println!("targets missed (median): {}", missed.join(", "));
     }
+}
+
+/// A robot in the text format of `../shared/pinocchio-bench` (line 1: `gx gy gz`; then per
+/// link `R|P alpha a d theta mass cx cy cz Ixx Ixy Ixz Iyy Iyz Izz`, standard DH, centre of
+/// mass and inertia about it in frame `i`), read leniently as Pinocchio takes it.
+fn read_text_robot(path: &Path) -> Robot {
+    let text = std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+    let numbers = |l: &str| -> Vec<f64> {
+        l.split_whitespace()
+            .map(|x| x.parse().unwrap_or_else(|_| panic!("{}: not a number: {x}", path.display())))
+            .collect()
+    };
+    let g = numbers(lines.next().expect("gravity line"));
+    let (mut links, mut bodies) = (Vec::new(), Vec::new());
+    for l in lines {
+        let (kind, rest) = l.trim().split_at(1);
+        let v = numbers(rest);
+        assert_eq!(v.len(), 14, "{}: a link has 14 numbers: {l}", path.display());
+        let (alpha, a, d, theta) = (v[0], v[1], v[2], v[3]);
+        links.push(match kind {
+            "R" => DhLink::revolute(alpha, a, d, theta),
+            "P" => DhLink::prismatic(alpha, a, d, theta),
+            _ => panic!("{}: joint type R or P: {l}", path.display()),
+        });
+        bodies.push(RigidBody {
+            mass: v[4],
+            com: [v[5], v[6], v[7]],
+            inertia: [[v[8], v[9], v[10]], [v[9], v[11], v[12]], [v[10], v[12], v[13]]],
+        });
+    }
+    let chain = Chain::new(links).expect("a valid DH chain");
+    Robot::new_lenient(chain, bodies, [g[0], g[1], g[2]]).expect("a valid robot").0
+}
+
+/// The 1-minute load average.
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().map(str::to_string))
+        .unwrap_or_else(|| "?".into())
+}
+
+/// The quantities of the side-by-side table: label, the key of the Pinocchio benchmark's
+/// JSON, and the oracle's call.
+type Quantity<'a> = (&'static str, &'static str, Box<dyn FnMut() + 'a>);
+
+fn quantities<'a>(robot: &'a Robot, st: &'a State) -> Vec<Quantity<'a>> {
+    let (q, dq, ddq) = st;
+    vec![
+        ("RNEA (with gravity) `rnea`", "rnea_ns", Box::new(move || {
+            black_box(rnea(robot, black_box(q), black_box(dq), black_box(ddq), Gravity::On, None).ok());
+        })),
+        ("g(q) `gravity_terms`", "computeGeneralizedGravity_ns", Box::new(move || {
+            black_box(gravity_terms(robot, black_box(q)).ok());
+        })),
+        ("J(q) `kinematics::jacobian`", "computeJointJacobians+getFrameJacobian_ns", Box::new(move || {
+            black_box(jacobian(robot.chain(), black_box(q)).ok());
+        })),
+        ("M(q) `inertia_matrix`", "crba_ns", Box::new(move || {
+            black_box(inertia_matrix(robot, black_box(q)).ok());
+        })),
+        ("M(q) `crba::<f64>`", "crba_ns", Box::new(move || {
+            black_box(crba(robot, black_box(q)).ok());
+        })),
+        ("S(q, q̇) `coriolis_matrix`", "computeCoriolisMatrix_ns", Box::new(move || {
+            black_box(coriolis_matrix(robot, black_box(q), black_box(dq)).ok());
+        })),
+    ]
+}
+
+/// Runs the Pinocchio benchmark once on `robot_file`: its JSON line.
+fn run_pinocchio(bin: &Path, robot_file: &Path) -> serde_json::Map<String, serde_json::Value> {
+    let out = std::process::Command::new(bin)
+        .arg(robot_file)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {}: {e}", bin.display()));
+    assert!(out.status.success(), "{} failed: {}", bin.display(), String::from_utf8_lossy(&out.stderr));
+    let line = String::from_utf8_lossy(&out.stdout);
+    match serde_json::from_str(line.trim()) {
+        Ok(serde_json::Value::Object(m)) => m,
+        _ => panic!("{}: not a JSON object: {line}", bin.display()),
+    }
+}
+
+/// `[robot][quantity]`: the oracle's and Pinocchio's median ns, one per round.
+type Times = Vec<Vec<(Vec<f64>, Vec<f64>)>>;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let k = v.len();
+    if k % 2 == 1 {
+        v[k / 2]
+    } else {
+        0.5 * (v[k / 2 - 1] + v[k / 2])
+    }
+}
+
+/// `--vs-pinocchio BIN [--robots DIR] [--rounds N]` (module documentation).
+fn vs_pinocchio(args: &[String], k: usize) {
+    let value = |flag: &str| args.iter().position(|a| a == flag).and_then(|i| args.get(i + 1)).cloned();
+    let bin = PathBuf::from(args.get(k + 1).expect("--vs-pinocchio BIN: the Pinocchio benchmark binary"));
+    let dir = value("--robots").map(PathBuf::from).unwrap_or_else(|| {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/pinocchio-bench")
+    });
+    let rounds: usize = value("--rounds").map_or(5, |r| r.parse().expect("--rounds N"));
+    let robots = [("6R PUMA", "puma560.txt"), ("random 30R", "random30r.txt")];
+    let loaded: Vec<(PathBuf, Robot)> = robots
+        .iter()
+        .map(|(_, f)| {
+            let path = dir.join(f);
+            let robot = read_text_robot(&path);
+            (path, robot)
+        })
+        .collect();
+    let states: Vec<State> = loaded.iter().map(|(_, r)| state(r.dof())).collect();
+    let load_before = load_average();
+    println!(
+        "oracle vs Pinocchio ({}), robots in {}, {rounds} rounds, load average {load_before}",
+        bin.display(),
+        dir.display()
+    );
+    let labels: Vec<(&str, &str)> =
+        quantities(&loaded[0].1, &states[0]).iter().map(|(l, key, _)| (*l, *key)).collect();
+    // times[robot][quantity] = (oracle ns per round, Pinocchio ns per round)
+    let mut times: Times = vec![vec![(Vec::new(), Vec::new()); labels.len()]; loaded.len()];
+    // global warm-up: every closure once for a while
+    for ((_, robot), st) in loaded.iter().zip(&states) {
+        for (_, _, mut f) in quantities(robot, st) {
+            let start = Instant::now();
+            while start.elapsed() < GLOBAL_WARM_UP / labels.len() as u32 {
+                f();
+            }
+        }
+    }
+    for round in 0..rounds {
+        for (r, ((path, robot), st)) in loaded.iter().zip(&states).enumerate() {
+            let mut qs = quantities(robot, st);
+            let mut ours = |times: &mut Times| {
+                for (qi, (_, _, f)) in qs.iter_mut().enumerate() {
+                    times[r][qi].0.push(measure(f).median_ns);
+                }
+            };
+            let theirs = |times: &mut Times| {
+                let json = run_pinocchio(&bin, path);
+                for (qi, (_, key)) in labels.iter().enumerate() {
+                    let ns = json.get(*key).and_then(|v| v.as_f64()).unwrap_or_else(|| panic!("no {key} in the Pinocchio output"));
+                    times[r][qi].1.push(ns);
+                }
+            };
+            if (round + r) % 2 == 0 {
+                ours(&mut times);
+                theirs(&mut times);
+            } else {
+                theirs(&mut times);
+                ours(&mut times);
+            }
+        }
+        eprintln!("round {} of {rounds} done (load average {})", round + 1, load_average());
+    }
+    let load_after = load_average();
+    println!();
+    print!("| quantity |");
+    for (name, _) in &robots {
+        print!(" {name} oracle | {name} Pinocchio | ratio |");
+    }
+    println!();
+    println!("| --- |{}", " ---: | ---: | ---: |".repeat(robots.len()));
+    for (qi, (label, _)) in labels.iter().enumerate() {
+        print!("| {label} |");
+        for t in &times {
+            let (ours, theirs) = &t[qi];
+            let ratios: Vec<f64> = ours.iter().zip(theirs).map(|(a, b)| a / b).collect();
+            print!(
+                " {} | {} | {:.2} |",
+                format_ns(median(ours.clone())),
+                format_ns(median(theirs.clone())),
+                median(ratios)
+            );
+        }
+        println!();
+    }
+    println!();
+    println!(
+        "medians over {rounds} interleaved rounds; ratio = median over the rounds of oracle/Pinocchio; \
+         oracle: median of {BATCHES} batches of ~{} ms; Pinocchio: its own median of 15 batches of ~50 ms; \
+         load average {load_before} before, {load_after} after",
+        BATCH.as_millis()
+    );
 }

@@ -9,14 +9,14 @@
 use num_dual::{Dual64, DualNum};
 
 /// A real scalar for the recursions: `f64` or a forward-mode dual number over `f64`.
-pub trait Real: DualNum<Primitive = f64> + Copy {
+pub trait Real: DualNum<Primitive = f64> + Copy + 'static {
     /// The value (real part) of the scalar.
     fn value(self) -> f64 {
         self.re()
     }
 }
 
-impl<T: DualNum<Primitive = f64> + Copy> Real for T {}
+impl<T: DualNum<Primitive = f64> + Copy + 'static> Real for T {}
 
 /// Dual number with value `re` and derivative part `eps`.
 pub fn dual(re: f64, eps: f64) -> Dual64 {

@@ -11,7 +11,7 @@
 //! [`coriolis_matrix`] evaluates the same `S` in `O(n²)` without derivatives
 //! ([`super::coriolis`]); the tests check it against the contraction of the exact `Γ_ijk`.
 
-use super::coriolis::coriolis_unchecked;
+use super::coriolis::coriolis_into;
 use super::inertia_matrix::crba_unchecked;
 use super::robot::Robot;
 use crate::error::{OracleError, Result};
@@ -121,6 +121,7 @@ pub fn coriolis_matrix(robot: &Robot, q: &[f64], dq: &[f64]) -> Result<Mat<f64>>
     robot.chain().check_joints("q", q)?;
     robot.chain().check_joints("q̇", dq)?;
     let n = robot.dof();
-    let s = coriolis_unchecked(robot, q, dq);
-    Ok(Mat::from_fn(n, n, |i, j| s[i * n + j]))
+    let mut s = Mat::zeros(n, n);
+    coriolis_into(robot, q, dq, &mut s);
+    Ok(s)
 }

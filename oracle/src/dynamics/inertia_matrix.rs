@@ -1,106 +1,123 @@
 //! The terms of `M(q) q̈ + c(q, q̇) + g(q) = τ`: the inertia matrix by the composite rigid
 //! body algorithm (CRBA), and `c`, `g` as special calls of Newton–Euler.
 //!
-//! **CRBA.** `C_i` is the composite inertia of links `i..n` about `O_{i−1}`, in frame-`i`
-//! axes, as parameters `(m, h, I)` (see [`InertialParameters`](super::InertialParameters)):
+//! **CRBA** (Featherstone's, in the base frame as Pinocchio's `crba` with the world
+//! convention). Spatial vectors and inertias are in base-frame axes about the base origin
+//! `O_0` ([`super::world`]): `s_i` is the motion subspace of joint `i`, `I_k` the spatial
+//! inertia of link `k`. The velocity of link `k` is `v_k = Σ_{i ≤ k} s_i q̇_i`, so
+//! `T = ½ Σ_k v_kᵀ I_k v_k = ½ q̇ᵀ M q̇` with
 //!
 //! ```text
-//! C_i = shift_{r_i}( π_i + rotate_{ⁱR_{i+1}}(C_{i+1}) )
-//! rotate_R(m, h, I) = (m, R h, R I Rᵀ)
-//! shift_p(m, h, I)  = (m, h + m p, I + (2 pᵀh + m pᵀp) 𝟙 − h pᵀ − p hᵀ − m p pᵀ)
+//! M_ij = Σ_{k ≥ max(i, j)} s_iᵀ I_k s_j = s_iᵀ (I^C_j s_j)   (i ≤ j),   I^C_j = Σ_{k ≥ j} I_k
 //! ```
 //!
-//! (`shift_p` moves the reference point from `O` to `O − p`). A unit acceleration of joint
-//! `i` needs the wrench about `O_{i−1}` (frame `i`)
-//!
-//! ```text
-//! revolute: f = z × h,  n = I z          prismatic: f = m z,  n = h × z
-//! ```
-//!
-//! and `M_ji` (`j ≤ i`) is the effort of that wrench on joint `j` after carrying it down
-//! the chain like the backward recursion of Newton–Euler. Cost `O(n²)` with small
-//! constants, no `n`-fold Newton–Euler.
+//! `I^C_j` is the composite inertia of links `j..n`, accumulated backwards by adding the ten
+//! numbers `(m, h, Ī)` (no change of frame in the base frame); `F_j = I^C_j s_j` is the
+//! momentum of the subchain for a unit velocity of joint `j` (revolute: `(Ī z + h × (p × z);
+//! m p × z + z × h)`, prismatic: `(h × z; m z)`). Each `M_ij`, `i ≤ j`, is then one 6-term
+//! scalar product, computed once and written at `(i, j)` and `(j, i)`: `M` is exactly
+//! symmetric. Cost `O(n)` for the kinematics and the composites plus `n (n + 1) / 2` scalar
+//! products; one buffer of `n` links per call.
 
-use super::body::LinkInertia;
-use super::link_frame::LinkFrame;
-use super::newton_euler::{joint_effort, rnea_unchecked};
+use super::newton_euler::rnea_unchecked;
 use super::robot::Robot;
-use crate::chain::Joint;
+use super::world::{dot6, joint_trig, with_scratch, SpatialInertia, Sv, WorldFrame};
 use crate::error::Result;
 use crate::scalar::Real;
-use crate::vec3::{Mat3, Vec3};
 use faer::Mat;
 
-pub(crate) fn rotate<T: Real>(rot: &Mat3<T>, c: &LinkInertia<T>) -> LinkInertia<T> {
-    LinkInertia {
-        mass: c.mass,
-        first_moment: *rot * c.first_moment,
-        inertia_origin: rot.similarity(&c.inertia_origin),
+/// Joint `i` and link `i` in the base frame: `s_i` and `I_i` ([`super::world`]).
+#[derive(Clone, Copy)]
+struct WorldLink<T> {
+    s: Sv<T>,
+    inertia: SpatialInertia<T>,
+}
+
+/// The per-thread buffers of the CRBA ([`with_scratch`]).
+struct CrbaScratch<T> {
+    trig: Vec<(T, T, T)>,
+    frames: Vec<WorldFrame<T>>,
+    links: Vec<WorldLink<T>>,
+    column: Vec<T>,
+}
+
+impl<T> Default for CrbaScratch<T> {
+    fn default() -> Self {
+        CrbaScratch { trig: Vec::new(), frames: Vec::new(), links: Vec::new(), column: Vec::new() }
     }
 }
 
-pub(crate) fn shift<T: Real>(p: Vec3<T>, c: &LinkInertia<T>) -> LinkInertia<T> {
-    let (m, h) = (c.mass, c.first_moment);
-    let diag = p.dot(h) * T::from(2.0) + p.norm_squared() * m;
-    let mut inertia = c.inertia_origin.0;
-    for (j, row) in inertia.iter_mut().enumerate() {
-        for (k, x) in row.iter_mut().enumerate() {
-            let mut d = -(h[j] * p[k] + p[j] * h[k] + m * p[j] * p[k]);
-            if j == k {
-                d += diag;
+/// Where an `n×n` result is written, one step `j` at a time:
+/// `put(j, col, row)` sets `A_ij = col[i]` (`i ≤ j`) and `A_ji = row[i]` (`i < j`).
+pub(crate) trait MatrixSink<T> {
+    fn put(&mut self, j: usize, col: &[T], row: &[T]);
+}
+
+/// A column-major `n×n` slice (for a symmetric matrix, also its row-major storage).
+pub(crate) struct Dense<'a, T>(pub &'a mut [T], pub usize);
+
+impl<T: Copy> MatrixSink<T> for Dense<'_, T> {
+    #[inline(always)]
+    fn put(&mut self, j: usize, col: &[T], row: &[T]) {
+        let n = self.1;
+        self.0[j * n..j * n + col.len()].copy_from_slice(col);
+        for (i, &v) in row.iter().enumerate() {
+            self.0[i * n + j] = v;
+        }
+    }
+}
+
+impl MatrixSink<f64> for Mat<f64> {
+    #[inline(always)]
+    fn put(&mut self, j: usize, col: &[f64], row: &[f64]) {
+        self.col_as_slice_mut(j)[..col.len()].copy_from_slice(col);
+        let mut r = self.as_mut().row_mut(j);
+        for (i, &v) in row.iter().enumerate() {
+            r[i] = v;
+        }
+    }
+}
+
+/// `M(q)` by the CRBA (module documentation) into `out`: each `M_ij`, `i ≤ j`, is computed
+/// once and written at `(i, j)` and `(j, i)` (exactly symmetric). `q` must have length `n`.
+pub(crate) fn crba_into<T: Real>(robot: &Robot, q: &[T], out: &mut impl MatrixSink<T>) {
+    with_scratch(|w: &mut CrbaScratch<T>| {
+        let n = robot.dof();
+        let dh = robot.dh();
+        w.trig.clear();
+        w.trig.extend(dh.iter().zip(q).map(|(c, &qi)| joint_trig(c, qi)));
+        // frames 0..=n, then s_i from frame i−1 and I_i from frame i
+        w.frames.clear();
+        let mut frame = WorldFrame::base();
+        w.frames.push(frame);
+        for (c, &t) in dh.iter().zip(&w.trig) {
+            frame = frame.next(c, t);
+            w.frames.push(frame);
+        }
+        w.links.clear();
+        for ((c, b), pair) in dh.iter().zip(robot.body_constants()).zip(w.frames.windows(2)) {
+            w.links.push(WorldLink { s: pair[0].joint_motion(c.joint), inertia: pair[1].inertia(b) });
+        }
+        w.column.clear();
+        w.column.resize(n, T::from(0.0));
+        let mut composite = SpatialInertia::zero();
+        for (j, link) in w.links.iter().enumerate().rev() {
+            composite.add_assign(&link.inertia);
+            let f = composite.apply(&link.s);
+            let upper = &mut w.column[..=j];
+            for (x, other) in upper.iter_mut().zip(&w.links) {
+                *x = dot6(&other.s, &f);
             }
-            *x += d;
+            out.put(j, upper, &upper[..j]);
         }
-    }
-    LinkInertia {
-        mass: m,
-        first_moment: h + p.scale(m),
-        inertia_origin: Mat3(inertia),
-    }
+    })
 }
 
-fn add<T: Real>(a: &LinkInertia<T>, b: &LinkInertia<T>) -> LinkInertia<T> {
-    LinkInertia {
-        mass: a.mass + b.mass,
-        first_moment: a.first_moment + b.first_moment,
-        inertia_origin: a.inertia_origin + b.inertia_origin,
-    }
-}
-
-/// `M(q)` by the CRBA on any [`Real`] scalar, row-major `n×n`, exactly symmetric (each
-/// entry is computed once and mirrored). `q` must have length `n`.
+/// `M(q)` on any [`Real`] scalar, row-major `n×n`; `q` must have length `n`.
 pub(crate) fn crba_unchecked<T: Real>(robot: &Robot, q: &[T]) -> Vec<T> {
-    let dh = robot.dh();
-    let n = dh.len();
-    let frames: Vec<LinkFrame<T>> = dh
-        .iter()
-        .zip(q)
-        .map(|(l, &qi)| LinkFrame::new(l, qi))
-        .collect();
+    let n = robot.dof();
     let mut m = vec![T::from(0.0); n * n];
-    let mut composite: Option<LinkInertia<T>> = None;
-    for i in (0..n).rev() {
-        let own = robot.inertial_parameters()[i].lift::<T>();
-        let about_origin = match &composite {
-            None => own,
-            Some(child) => add(&own, &rotate(&frames[i + 1].rot, child)),
-        };
-        let c = shift(frames[i].r, &about_origin);
-        let z = frames[i].axis;
-        let (mut f, mut nm) = match dh[i].joint {
-            Joint::Revolute => (z.cross(c.first_moment), c.inertia_origin * z),
-            Joint::Prismatic => (z.scale(c.mass), c.first_moment.cross(z)),
-        };
-        m[i * n + i] = joint_effort(dh[i].joint, z, f, nm);
-        for j in (0..i).rev() {
-            f = frames[j + 1].rot * f;
-            nm = frames[j + 1].rot * nm + frames[j].r.cross(f);
-            let value = joint_effort(dh[j].joint, frames[j].axis, f, nm);
-            m[j * n + i] = value;
-            m[i * n + j] = value;
-        }
-        composite = Some(c);
-    }
+    crba_into(robot, q, &mut Dense(&mut m, n));
     m
 }
 
@@ -115,8 +132,9 @@ pub fn crba<T: Real>(robot: &Robot, q: &[T]) -> Result<Vec<T>> {
 pub fn inertia_matrix(robot: &Robot, q: &[f64]) -> Result<Mat<f64>> {
     robot.chain().check_joints("q", q)?;
     let n = robot.dof();
-    let m = crba_unchecked(robot, q);
-    Ok(Mat::from_fn(n, n, |i, j| m[i * n + j]))
+    let mut m = Mat::zeros(n, n);
+    crba_into(robot, q, &mut m);
+    Ok(m)
 }
 
 /// Gravity terms `g(q) = NE(q, 0, 0) = (∂U/∂q)ᵀ`, with the robot's gravity vector.

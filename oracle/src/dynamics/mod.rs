@@ -34,6 +34,7 @@ pub(crate) mod link_frame;
 pub mod newton_euler;
 pub mod robot;
 pub mod simulate;
+pub(crate) mod world;
 
 pub use body::{InertialParameters, Issue, RigidBody, Warning};
 pub use christoffel::{

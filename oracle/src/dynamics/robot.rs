@@ -2,6 +2,7 @@
 
 use super::body::{InertialParameters, RigidBody, Warning};
 use super::link_frame::{dh_constants, DhConstants};
+use super::world::BodyConstants;
 use crate::chain::Chain;
 use crate::error::{ensure_finite, ensure_len, OracleError, Result};
 use serde::{Deserialize, Serialize};
@@ -20,6 +21,7 @@ pub struct Robot {
     gravity: [f64; 3],
     parameters: Vec<InertialParameters>,
     dh: Vec<DhConstants>,
+    body_constants: Vec<BodyConstants>,
 }
 
 impl std::fmt::Debug for Robot {
@@ -82,6 +84,7 @@ impl Robot {
         }
         let parameters = bodies.iter().map(RigidBody::inertial_parameters).collect();
         let dh = dh_constants(&chain);
+        let body_constants = bodies.iter().map(BodyConstants::new).collect();
         Ok((
             Robot {
                 chain,
@@ -89,6 +92,7 @@ impl Robot {
                 gravity,
                 parameters,
                 dh,
+                body_constants,
             },
             warnings,
         ))
@@ -117,6 +121,10 @@ impl Robot {
     /// The DH rows with `sin α`, `cos α` precomputed.
     pub(crate) fn dh(&self) -> &[DhConstants] {
         &self.dh
+    }
+    /// The bodies (mass, centre of mass, symmetrised inertia) for the base-frame recursions.
+    pub(crate) fn body_constants(&self) -> &[BodyConstants] {
+        &self.body_constants
     }
     /// The stacked standard parameter vector `π = (π_1, …, π_n)` (length `10 n`).
     pub fn parameter_vector(&self) -> Vec<f64> {

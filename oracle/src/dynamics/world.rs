@@ -1,0 +1,359 @@
+//! The chain in the base frame, as the composite-inertia algorithms ([`super::inertia_matrix`],
+//! [`super::coriolis`]) use it: spatial vectors in base-frame axes **about the base origin**
+//! `O_0`, angular part first.
+//!
+//! - motion `m = (ω; u)`, with `u` the velocity of the point of the body at `O_0`
+//!   (`u = v_P − ω × P` for any point `P` of the body);
+//! - force `f = (n; f)`, with `n` the moment about `O_0`;
+//! - the power of a force on a motion is `fᵀ m = nᵀω + fᵀu`.
+//!
+//! **Joint motion subspace.** Joint `i` (axis `z = z_{i−1}` through `p = O_{i−1}`, both in
+//! the base frame) moves link `i` relative to link `i−1` with `s_i q̇_i`:
+//!
+//! ```text
+//! revolute:  s_i = (z; p × z)        prismatic:  s_i = (0; z)
+//! ```
+//!
+//! so `v_i = Σ_{k ≤ i} s_k q̇_k` is the spatial velocity of link `i`; `s_i` is fixed in link
+//! `i−1` (and in link `i`), hence `ṡ_i = v_i × s_i`, with the motion cross product
+//! `(ω; u) × (a; b) = (ω × a; ω × b + u × a)`.
+//!
+//! **Spatial inertia about `O_0`.** A body of mass `m`, first moment `h = m c` (`c` its
+//! centre of mass in the base frame) and rotational inertia `Ī` about `O_0` (base axes) has
+//! the momentum
+//!
+//! ```text
+//! I (ω; u) = (Ī ω + h × u;  m u + ω × h)
+//! Ī = ⁰R_i I_c ⁰R_iᵀ + m (cᵀc 𝟙 − c cᵀ)            (I_c about the centre of mass)
+//! ```
+//!
+//! In this frame the inertia of a set of bodies is the plain sum of the ten numbers
+//! `(m, h, Ī)`: the composite inertia `I^C_i = Σ_{k ≥ i} I_k` needs no change of frame.
+//!
+//! **Kinematics.** With `⁰R_{i−1} = [x y z]`, `⁰p_{i−1} = p` and the DH row of link `i`
+//! (`A_i = Rot_z(θ) Trans_z(d) Trans_x(a) Rot_x(α)`):
+//!
+//! ```text
+//! x' = cθ x + sθ y,   y' = cθ y − sθ x
+//! ⁰R_i = [x',  cα y' + sα z,  cα z − sα y'],     ⁰p_i = p + a x' + d z
+//! ```
+
+use super::body::RigidBody;
+use std::any::Any;
+use std::cell::RefCell;
+use super::link_frame::DhConstants;
+use crate::chain::Joint;
+use crate::scalar::Real;
+use crate::vec3::Vec3;
+
+/// A spatial 6-vector, angular part first.
+pub(crate) type Sv<T> = [T; 6];
+
+/// `aᵀ b` of two spatial vectors.
+#[inline(always)]
+pub(crate) fn dot6<T: Real>(a: &Sv<T>, b: &Sv<T>) -> T {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
+}
+
+/// The angular (`[0..3]`) and linear (`[3..6]`) halves.
+#[inline(always)]
+pub(crate) fn halves<T: Real>(v: &Sv<T>) -> (Vec3<T>, Vec3<T>) {
+    (Vec3([v[0], v[1], v[2]]), Vec3([v[3], v[4], v[5]]))
+}
+
+/// `(a; b)` as one spatial vector.
+#[inline(always)]
+pub(crate) fn join<T: Real>(a: Vec3<T>, b: Vec3<T>) -> Sv<T> {
+    [a[0], a[1], a[2], b[0], b[1], b[2]]
+}
+
+/// Motion cross product `v × m = (ω × a; ω × b + u × a)` for `v = (ω; u)`, `m = (a; b)`.
+#[inline(always)]
+pub(crate) fn motion_cross<T: Real>(v: &Sv<T>, m: &Sv<T>) -> Sv<T> {
+    let ((w, u), (a, b)) = (halves(v), halves(m));
+    join(w.cross(a), w.cross(b) + u.cross(a))
+}
+
+/// A symmetric 3×3 matrix by its upper triangle `[xx, xy, xz, yy, yz, zz]`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Sym3<T>(pub [T; 6]);
+
+impl<T: Real> Sym3<T> {
+    pub fn zero() -> Self {
+        Sym3([T::from(0.0); 6])
+    }
+    /// `S v`.
+    #[inline(always)]
+    pub fn mul_vec(&self, v: Vec3<T>) -> Vec3<T> {
+        let [xx, xy, xz, yy, yz, zz] = self.0;
+        let [x, y, z] = v.0;
+        Vec3([
+            xx * x + xy * y + xz * z,
+            xy * x + yy * y + yz * z,
+            xz * x + yz * y + zz * z,
+        ])
+    }
+    #[inline(always)]
+    pub fn add_assign(&mut self, o: &Self) {
+        for (a, b) in self.0.iter_mut().zip(o.0) {
+            *a += b;
+        }
+    }
+}
+
+/// The spatial inertia `(m, h, Ī)` of a body (or of a set of bodies) about `O_0`, base axes
+/// (module documentation).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SpatialInertia<T> {
+    pub mass: T,
+    pub h: Vec3<T>,
+    pub inertia: Sym3<T>,
+}
+
+impl<T: Real> SpatialInertia<T> {
+    pub fn zero() -> Self {
+        SpatialInertia {
+            mass: T::from(0.0),
+            h: Vec3::zero(),
+            inertia: Sym3::zero(),
+        }
+    }
+    /// The momentum `I v = (Ī ω + h × u; m u + ω × h)` of the motion `v = (ω; u)`.
+    #[inline(always)]
+    pub fn apply(&self, v: &Sv<T>) -> Sv<T> {
+        let (w, u) = halves(v);
+        join(
+            self.inertia.mul_vec(w) + self.h.cross(u),
+            u.scale(self.mass) + w.cross(self.h),
+        )
+    }
+    #[inline(always)]
+    pub fn add_assign(&mut self, o: &Self) {
+        self.mass += o.mass;
+        self.h += o.h;
+        self.inertia.add_assign(&o.inertia);
+    }
+}
+
+/// A link's body as the recursions need it, in frame `i`: mass, centre of mass, and the
+/// barycentric inertia (its symmetric part) split as `I_c = λ 𝟙 + g₁ g₁ᵀ + g₂ g₂ᵀ`, with `λ`
+/// the smallest principal moment and `g_k = √(λ_k − λ) e_k` along the other two principal
+/// axes (cached by [`super::Robot`]). Rotated to the base frame, `R I_c Rᵀ = λ 𝟙 + G₁ G₁ᵀ +
+/// G₂ G₂ᵀ` with `G_k = R g_k`: two products by `R` instead of a full similarity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct BodyConstants {
+    pub mass: f64,
+    pub com: [f64; 3],
+    pub lambda: f64,
+    pub g: [[f64; 3]; 2],
+}
+
+impl BodyConstants {
+    pub fn new(b: &RigidBody) -> Self {
+        let i = &b.inertia;
+        let sym = |r: usize, c: usize| 0.5 * (i[r][c] + i[c][r]);
+        let a = [
+            [i[0][0], sym(0, 1), sym(0, 2)],
+            [sym(0, 1), i[1][1], sym(1, 2)],
+            [sym(0, 2), sym(1, 2), i[2][2]],
+        ];
+        let (values, vectors) = jacobi_eigen(a);
+        let mut order = [0, 1, 2];
+        order.sort_by(|&x, &y| values[x].total_cmp(&values[y]));
+        let lambda = values[order[0]];
+        let g = [order[1], order[2]].map(|k| {
+            let w = (values[k] - lambda).max(0.0).sqrt();
+            [vectors[0][k] * w, vectors[1][k] * w, vectors[2][k] * w]
+        });
+        BodyConstants { mass: b.mass, com: b.com, lambda, g }
+    }
+}
+
+/// Eigenvalues and eigenvectors (the columns of the second result) of a symmetric 3×3
+/// matrix by cyclic Jacobi rotations: `A = V diag(λ) Vᵀ` to round-off.
+fn jacobi_eigen(mut a: [[f64; 3]; 3]) -> ([f64; 3], [[f64; 3]; 3]) {
+    let mut v = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    for _sweep in 0..50 {
+        let off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+        let diag = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];
+        if off <= f64::EPSILON * f64::EPSILON * 1e-4 * diag || off == 0.0 {
+            break;
+        }
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            if a[p][q] == 0.0 {
+                continue;
+            }
+            // the rotation in the (p, q) plane that zeroes a[p][q]
+            let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+            let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+            let c = 1.0 / (t * t + 1.0).sqrt();
+            let s = t * c;
+            for k in 0..3 {
+                let (akp, akq) = (a[k][p], a[k][q]);
+                a[k][p] = c * akp - s * akq;
+                a[k][q] = s * akp + c * akq;
+            }
+            for k in 0..3 {
+                let (apk, aqk) = (a[p][k], a[q][k]);
+                a[p][k] = c * apk - s * aqk;
+                a[q][k] = s * apk + c * aqk;
+            }
+            for row in v.iter_mut() {
+                let (vp, vq) = (row[p], row[q]);
+                row[p] = c * vp - s * vq;
+                row[q] = s * vp + c * vq;
+            }
+        }
+    }
+    ([a[0][0], a[1][1], a[2][2]], v)
+}
+
+/// `(sin θ_i, cos θ_i, d_i)` of link `i` at `q_i`. The kinematic passes evaluate these for
+/// all links first: the `sin_cos` calls are independent of each other and overlap, instead
+/// of lying on the chain of frame products.
+#[inline(always)]
+pub(crate) fn joint_trig<T: Real>(c: &DhConstants, q: T) -> (T, T, T) {
+    let (theta, d) = match c.joint {
+        Joint::Revolute => (q + c.theta, T::from(c.d)),
+        Joint::Prismatic => (T::from(c.theta), q + c.d),
+    };
+    let (st, ct) = theta.sin_cos();
+    (st, ct, d)
+}
+
+/// Frame `i` in the base frame: the columns of `⁰R_i` and the origin `⁰p_i`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct WorldFrame<T> {
+    pub x: Vec3<T>,
+    pub y: Vec3<T>,
+    pub z: Vec3<T>,
+    pub p: Vec3<T>,
+}
+
+impl<T: Real> WorldFrame<T> {
+    /// The base frame.
+    pub fn base() -> Self {
+        let (o, z) = (T::from(1.0), T::from(0.0));
+        WorldFrame {
+            x: Vec3([o, z, z]),
+            y: Vec3([z, o, z]),
+            z: Vec3([z, z, o]),
+            p: Vec3::zero(),
+        }
+    }
+
+    /// Frame `i` from frame `i−1` (`self`), the DH row of link `i` and its [`joint_trig`].
+    #[inline(always)]
+    pub fn next(&self, c: &DhConstants, (st, ct, d): (T, T, T)) -> Self {
+        let (sa, ca) = (T::from(c.sin_alpha), T::from(c.cos_alpha));
+        let x = self.x.scale(ct) + self.y.scale(st);
+        let y = self.y.scale(ct) - self.x.scale(st);
+        WorldFrame {
+            x,
+            y: y.scale(ca) + self.z.scale(sa),
+            z: self.z.scale(ca) - y.scale(sa),
+            p: self.p + x.scale(T::from(c.a)) + self.z.scale(d),
+        }
+    }
+
+    /// The motion subspace `s` of the joint whose axis is this frame's `z` through its
+    /// origin: `(z; p × z)` (revolute) or `(0; z)` (prismatic).
+    #[inline(always)]
+    pub fn joint_motion(&self, joint: Joint) -> Sv<T> {
+        match joint {
+            Joint::Revolute => join(self.z, self.p.cross(self.z)),
+            Joint::Prismatic => join(Vec3::zero(), self.z),
+        }
+    }
+
+    /// The spatial inertia about `O_0` of a body given in this frame: `h = m c` with
+    /// `c = p + R c_i`, and `Ī = R I_c Rᵀ + m (cᵀc 𝟙 − c cᵀ) = (λ + hᵀc) 𝟙 + G₁ G₁ᵀ + G₂ G₂ᵀ −
+    /// h cᵀ` ([`BodyConstants`]).
+    #[inline(always)]
+    pub fn inertia(&self, b: &BodyConstants) -> SpatialInertia<T> {
+        let local = |v: &[f64; 3]| {
+            self.x.scale(T::from(v[0])) + self.y.scale(T::from(v[1])) + self.z.scale(T::from(v[2]))
+        };
+        let m = T::from(b.mass);
+        let c = self.p + local(&b.com);
+        let h = c.scale(m);
+        let (g1, g2) = (local(&b.g[0]), local(&b.g[1]));
+        let sigma = T::from(b.lambda) + h.dot(c);
+        let e = |p: usize, q: usize| g1[p] * g1[q] + g2[p] * g2[q] - h[p] * c[q];
+        SpatialInertia {
+            mass: m,
+            h,
+            inertia: Sym3([
+                e(0, 0) + sigma,
+                e(0, 1),
+                e(0, 2),
+                e(1, 1) + sigma,
+                e(1, 2),
+                e(2, 2) + sigma,
+            ]),
+        }
+    }
+}
+
+thread_local! {
+    /// One buffer set per type of [`with_scratch`], kept by each thread.
+    static SCRATCH: RefCell<Vec<Box<dyn Any>>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Runs `f` on this thread's buffers of type `W` (made with `W::default()` on first use,
+/// then reused: the recursions allocate no workspace per call once warm). A nested call
+/// while the buffers are in use gets fresh ones.
+pub(crate) fn with_scratch<W: Default + 'static, R>(f: impl FnOnce(&mut W) -> R) -> R {
+    let mut f = Some(f);
+    let reused = SCRATCH
+        .try_with(|cell| {
+            let mut all = cell.try_borrow_mut().ok()?;
+            let k = match all.iter().position(|b| b.is::<W>()) {
+                Some(k) => k,
+                None => {
+                    all.push(Box::new(W::default()));
+                    all.len() - 1
+                }
+            };
+            let w = all[k].downcast_mut::<W>()?;
+            Some((f.take()?)(w))
+        })
+        .ok()
+        .flatten();
+    match reused {
+        Some(r) => r,
+        None => (f.take().expect("f runs once"))(&mut W::default()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_principal_split_reproduces_the_inertia() {
+        let tensors = [
+            [[0.3, 0.01, -0.02], [0.01, 0.5, 0.03], [-0.02, 0.03, 0.4]],
+            [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            [[0.0, 0.0, 0.0], [0.0, 0.35, 0.0], [0.0, 0.0, 0.0]],
+            [[2.0, 1e-9, 0.0], [1e-9, 2.0, 0.0], [0.0, 0.0, -0.5]],
+            [[0.13, 0.0, 0.0], [0.0, 0.524, 0.0], [0.0, 0.0, 0.539]],
+        ];
+        for inertia in tensors {
+            let b = BodyConstants::new(&RigidBody { mass: 1.0, com: [0.0; 3], inertia });
+            let scale = inertia.as_flattened().iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            for p in 0..3 {
+                for q in 0..3 {
+                    let rebuilt = if p == q { b.lambda } else { 0.0 }
+                        + b.g[0][p] * b.g[0][q]
+                        + b.g[1][p] * b.g[1][q];
+                    assert!(
+                        (rebuilt - inertia[p][q]).abs() <= 4.0 * f64::EPSILON * scale,
+                        "{inertia:?}: [{p}][{q}] {rebuilt} vs {}",
+                        inertia[p][q]
+                    );
+                }
+            }
+        }
+    }
+}
