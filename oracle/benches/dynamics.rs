@@ -11,7 +11,8 @@
 //! the tests, `tests/common`) for the scaling rows.
 //!
 //! `cargo bench -p midterm-oracle -- <filter>` measures only the rows whose label contains
-//! `<filter>`. Without `--bench` on the command line (e.g. `cargo test --benches`) every
+//! `<filter>` (`'<label>@<n>'`: the one row with that label and that `n`). Without
+//! `--bench` on the command line (e.g. `cargo test --benches`) every
 //! closure runs once, as a smoke test.
 //!
 //! **Side by side with Pinocchio** (optional, for those who built its C++ benchmark with
@@ -265,7 +266,14 @@ fn main() {
     }
 
     if let Some(f) = &filter {
-        rows.retain(|b| b.label.contains(f.as_str()));
+        // `<label>@<n>`: that row only; otherwise a substring of the labels
+        match f.rsplit_once('@') {
+            Some((label, n)) if n.parse::<usize>().is_ok() => {
+                let n: usize = n.parse().unwrap();
+                rows.retain(|b| b.label == label && b.n == n);
+            }
+            _ => rows.retain(|b| b.label.contains(f.as_str())),
+        }
     }
     let rows_len = rows.len().max(1) as u32;
     if !measuring {

@@ -240,8 +240,11 @@ fn rows(m: &Mat<f64>) -> Vec<f64> {
     (0..n * n).map(|k| m[(k / n, k % n)]).collect()
 }
 
-/// Random mixed R/P robots of 1..=30 links, a few states each.
-fn cases() -> Vec<(Robot, Vec<Vec<f64>>, Vec<Vec<f64>>)> {
+/// A robot with a few configurations `q` and velocities `q̇`.
+type Case = (Robot, Vec<Vec<f64>>, Vec<Vec<f64>>);
+
+/// Random robots of 1..=30 links (mixed R/P, then two all-revolute), a few states each.
+fn cases() -> Vec<Case> {
     let mut rng = Rng(77);
     [1, 2, 3, 4, 6, 7, 9, 12, 20, 30, 6, 30]
         .iter()

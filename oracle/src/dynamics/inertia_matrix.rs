@@ -17,7 +17,10 @@
 //! m p × z + z × h)`, prismatic: `(h × z; m z)`). Each `M_ij`, `i ≤ j`, is then one 6-term
 //! scalar product, computed once and written at `(i, j)` and `(j, i)`: `M` is exactly
 //! symmetric. Cost `O(n)` for the kinematics and the composites plus `n (n + 1) / 2` scalar
-//! products; one buffer of `n` links per call.
+//! products. The passes: `sin θ_i, cos θ_i` of every joint (independent calls, which
+//! overlap), the frames `⁰R_i, ⁰p_i`, then `s_i`, `I_i` per link, then the backward sweep;
+//! their buffers are per-thread and reused ([`super::world::with_scratch`]), so that a
+//! call allocates only its result.
 
 use super::newton_euler::rnea_unchecked;
 use super::robot::Robot;

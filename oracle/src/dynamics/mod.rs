@@ -19,9 +19,9 @@
 //! | [`body`] | [`RigidBody`], physical-consistency checks, standard parameters |
 //! | [`robot`] | [`Robot`] = chain + bodies + gravity |
 //! | [`newton_euler`] | `NE_α(q, q̇, q̈; F_e)` |
-//! | [`inertia_matrix`](mod@inertia_matrix) | `M(q)` by CRBA, `g(q)`, `c(q, q̇)` |
+//! | [`inertia_matrix`](mod@inertia_matrix) | `M(q)` by CRBA (base frame), `g(q)`, `c(q, q̇)` |
 //! | [`christoffel`] | `∂M/∂q_k`, `Ṁ`, `Γ_ijk` (exact, AD), `S(q, q̇)` |
-//! | [`coriolis`] | `S(q, q̇)` in `O(n²)` (Echeandia–Wensing) |
+//! | [`coriolis`] | `S(q, q̇)` in `O(n²)` (Echeandia–Wensing, Pinocchio's `computeCoriolisMatrix`) |
 //! | [`energy`](mod@energy) | `T`, `U`, `E`, `∂U/∂q` |
 //! | [`simulate`](mod@simulate) | forward dynamics, RK4 |
 

@@ -39,12 +39,12 @@
 //! ```
 
 use super::body::RigidBody;
-use std::any::Any;
-use std::cell::RefCell;
 use super::link_frame::DhConstants;
 use crate::chain::Joint;
 use crate::scalar::Real;
 use crate::vec3::Vec3;
+use std::any::Any;
+use std::cell::RefCell;
 
 /// A spatial 6-vector, angular part first.
 pub(crate) type Sv<T> = [T; 6];
@@ -188,15 +188,16 @@ fn jacobi_eigen(mut a: [[f64; 3]; 3]) -> ([f64; 3], [[f64; 3]; 3]) {
             let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
             let c = 1.0 / (t * t + 1.0).sqrt();
             let s = t * c;
-            for k in 0..3 {
-                let (akp, akq) = (a[k][p], a[k][q]);
-                a[k][p] = c * akp - s * akq;
-                a[k][q] = s * akp + c * akq;
+            // A ← A J (columns p, q), then A ← Jᵀ A (rows p, q)
+            for row in a.iter_mut() {
+                let (akp, akq) = (row[p], row[q]);
+                row[p] = c * akp - s * akq;
+                row[q] = s * akp + c * akq;
             }
+            let (rp, rq) = (a[p], a[q]);
             for k in 0..3 {
-                let (apk, aqk) = (a[p][k], a[q][k]);
-                a[p][k] = c * apk - s * aqk;
-                a[q][k] = s * apk + c * aqk;
+                a[p][k] = c * rp[k] - s * rq[k];
+                a[q][k] = s * rp[k] + c * rq[k];
             }
             for row in v.iter_mut() {
                 let (vp, vq) = (row[p], row[q]);
