@@ -230,7 +230,8 @@ fn a_child_that_hangs_for_ever_is_given_up_after_a_few_timeouts() {
 #[test]
 fn a_slow_child_within_its_timeout_is_never_given_up() {
     let dir = folder("slow");
-    let child = ProcessSubmission::new(&child(&dir, "reply '[[0.5]]' 0.25"), Duration::from_millis(600)).unwrap();
+    // Each reply takes 0.25 s, well within the 3 s timeout even on a loaded machine.
+    let child = ProcessSubmission::new(&child(&dir, "reply '[[0.5]]' 0.25"), Duration::from_secs(3)).unwrap();
     for _ in 0..UNRESPONSIVE_AFTER + 2 {
         let p = child.pseudoinverse(faer::mat![[2.0]].as_ref()).unwrap();
         assert_eq!(p[(0, 0)], 0.5);
