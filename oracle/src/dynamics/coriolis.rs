@@ -5,7 +5,7 @@
 //! the base frame.
 //!
 //! Spatial vectors in the base frame about the base origin, angular part first
-//! ([`super::world`]): joint motion subspaces `s_i`, link velocities `v_k = Σ_{i ≤ k} s_i q̇_i`,
+//! (`dynamics/world.rs`): joint motion subspaces `s_i`, link velocities `v_k = Σ_{i ≤ k} s_i q̇_i`,
 //! `ṡ_i = v_i × s_i`, link inertias `I_k`. With the body Coriolis matrix
 //!
 //! ```text
@@ -38,7 +38,7 @@
 //!
 //! Per column `j`: `G_j = I^C_j ṡ_j + B^C_j s_j`, `F_j = I^C_j s_j`, `H_j = B^C_jᵀ s_j`, then
 //! `S_ij = s_iᵀ G_j` and `S_ji = ṡ_iᵀ F_j + s_iᵀ H_j` for `i ≤ j`: 15 multiplications per pair,
-//! no workspace allocated per call ([`super::world::with_scratch`]).
+//! no workspace allocated per call (`world::with_scratch`).
 //!
 //! The result is checked against `Σ_k Γ_ijk q̇_k` from the exact (AD) Christoffel symbols
 //! and against a dense 6×6 evaluation of the formula above (`tests/reference_dynamics.rs`).

@@ -3,7 +3,7 @@
 //!
 //! **CRBA** (Featherstone's, in the base frame as Pinocchio's `crba` with the world
 //! convention). Spatial vectors and inertias are in base-frame axes about the base origin
-//! `O_0` ([`super::world`]): `s_i` is the motion subspace of joint `i`, `I_k` the spatial
+//! `O_0` (`dynamics/world.rs`): `s_i` is the motion subspace of joint `i`, `I_k` the spatial
 //! inertia of link `k`. The velocity of link `k` is `v_k = Σ_{i ≤ k} s_i q̇_i`, so
 //! `T = ½ Σ_k v_kᵀ I_k v_k = ½ q̇ᵀ M q̇` with
 //!
@@ -19,7 +19,7 @@
 //! symmetric. Cost `O(n)` for the kinematics and the composites plus `n (n + 1) / 2` scalar
 //! products. The passes: `sin θ_i, cos θ_i` of every joint (independent calls, which
 //! overlap), the frames `⁰R_i, ⁰p_i`, then `s_i`, `I_i` per link, then the backward sweep;
-//! their buffers are per-thread and reused ([`super::world::with_scratch`]), so that a
+//! their buffers are per-thread and reused (`world::with_scratch`), so that a
 //! call allocates only its result.
 
 use super::newton_euler::rnea_unchecked;
@@ -29,7 +29,7 @@ use crate::error::Result;
 use crate::scalar::Real;
 use faer::Mat;
 
-/// Joint `i` and link `i` in the base frame: `s_i` and `I_i` ([`super::world`]).
+/// Joint `i` and link `i` in the base frame: `s_i` and `I_i` (`dynamics/world.rs`).
 #[derive(Clone, Copy)]
 struct WorldLink<T> {
     s: Sv<T>,
