@@ -53,7 +53,7 @@ pub struct GradeArgs {
     budget: Option<f64>,
 }
 
-fn seconds(option: &str, value: f64) -> Result<Duration, String> {
+pub(crate) fn seconds(option: &str, value: f64) -> Result<Duration, String> {
     if value > 0.0 && value.is_finite() && value <= 1e6 {
         Ok(Duration::from_secs_f64(value))
     } else {

@@ -36,8 +36,8 @@ pub struct ClassArgs {
     #[arg(long)]
     out: PathBuf,
     /// Hand-ins graded at once (default: the number of cores).
-    #[arg(long)]
-    jobs: Option<usize>,
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+    jobs: Option<u64>,
     /// Grade every hand-in again, even those whose files, harness and seed are unchanged.
     #[arg(long)]
     force: bool,
@@ -121,6 +121,9 @@ impl Grader {
     /// `options.target_dir`, else `build/target`); every path is made absolute, since each
     /// grading runs in its hand-in's folder.
     pub fn new(mut options: GradingOptions, build: &Path) -> Result<Self, String> {
+        // Before any grading: a NaN or negative duration is the user's slip, said at once.
+        crate::grade::seconds("--timeout", options.timeout)?;
+        crate::grade::seconds("--handin-budget", options.handin_budget)?;
         let absolute = |p: &Path| std::path::absolute(p).map_err(|e| format!("{}: {e}", p.display()));
         if let Some(points) = &options.points {
             options.points = Some(absolute(points)?);
@@ -301,7 +304,7 @@ pub fn grade_class(args: ClassArgs) -> Result<String, String> {
     }
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let grader = Grader::new(args.grading.clone(), &out.join(".build"))?;
-    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
+    let jobs = args.jobs.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |j| j as usize);
     let next = AtomicUsize::new(0);
     let records: Mutex<Vec<Result<Record, String>>> = Mutex::new(Vec::new());
     std::thread::scope(|scope| {

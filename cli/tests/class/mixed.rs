@@ -263,3 +263,20 @@ fn a_mixed_class_with_rust_crates_gets_the_expected_grades() {
     }
     assert!(table.lines().any(|l| l.starts_with("carol") && l.contains(" s ")), "the table shows the build time:\n{table}");
 }
+
+/// A slip in the options (a NaN or negative budget or timeout, zero jobs) is an error
+/// naming the option before any hand-in is graded, never a panic.
+#[test]
+fn invalid_class_options_are_errors_naming_the_option() {
+    let dir = scratch("options");
+    let (class, out) = (dir.join("in"), dir.join("out"));
+    std::fs::create_dir_all(&class).unwrap();
+    common::python(&class, "alice");
+    for (option, value) in [("--handin-budget", "nan"), ("--handin-budget", "-1"), ("--timeout", "0"), ("--jobs", "0")] {
+        let output = run(&["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), &format!("{option}={value}")], &[]);
+        let err = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{option} {value}: {err}");
+        assert!(err.contains(option.trim_start_matches('-')) && !err.contains("panicked"), "{option} {value}: {err}");
+        assert!(!out.join("alice/results.json").exists(), "{option} {value}: nothing is graded");
+    }
+}
