@@ -34,13 +34,15 @@ mod common;
 
 use oracle::chain::Chain;
 use oracle::dynamics::{
-    coriolis_matrix, crba, forward_dynamics, gravity_terms, inertia_matrix, inertia_matrix_rate,
+    coriolis_matrix, crba, forward_dynamics, gravity_terms, inertia_matrix, inertia_matrix_into,
+    inertia_matrix_rate,
     inverse_dynamics, rnea, velocity_terms, Gravity, Robot,
 };
 use oracle::kinematics::jacobian;
 use oracle::spec::RobotSpec;
 use oracle::chain::DhLink;
 use oracle::dynamics::RigidBody;
+use oracle::faer::Mat;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -189,6 +191,10 @@ fn main() {
         bench("M(q) `inertia_matrix`", 6, Some(800.0), || {
             inertia_matrix(&puma, black_box(&q6))
         }),
+        bench("M(q) `inertia_matrix_into` (preallocated)", 6, None, {
+            let (puma, q6, mut m) = (&puma, &q6, Mat::<f64>::zeros(6, 6));
+            move || inertia_matrix_into(puma, black_box(q6), black_box(m.as_mut()))
+        }),
         bench("M(q) `crba::<f64>` (row-major Vec)", 6, None, || {
             crba(&puma, black_box(&q6))
         }),
@@ -218,6 +224,9 @@ fn main() {
         ),
     ];
 
+    rows.push(bench("`Mat::zeros(6, 6)` alone (the allocation `inertia_matrix` adds)", 6, None, || {
+        Mat::<f64>::zeros(black_box(6), black_box(6))
+    }));
     for (robot, (q, dq, ddq)) in &robots {
         let n = robot.dof();
         rows.push(bench(
@@ -234,6 +243,15 @@ fn main() {
                     None,
                 )
             },
+        ));
+    }
+    for (robot, (q, _, _)) in &robots {
+        let mut m = Mat::<f64>::zeros(robot.dof(), robot.dof());
+        rows.push(bench(
+            "M(q) `inertia_matrix_into`, random nR",
+            robot.dof(),
+            None,
+            move || inertia_matrix_into(robot, black_box(q), black_box(m.as_mut())),
         ));
     }
     for (robot, (q, _, _)) in &robots {
@@ -385,11 +403,14 @@ fn quantities<'a>(robot: &'a Robot, st: &'a State) -> Vec<Quantity<'a>> {
         ("J(q) `kinematics::jacobian`", "computeJointJacobians+getFrameJacobian_ns", Box::new(move || {
             black_box(jacobian(robot.chain(), black_box(q)).ok());
         })),
-        ("M(q) `inertia_matrix`", "crba_ns", Box::new(move || {
+        ("M(q) `inertia_matrix_into` (preallocated, as `data.M`)", "crba_ns", {
+            let mut m = Mat::<f64>::zeros(robot.dof(), robot.dof());
+            Box::new(move || {
+                black_box(inertia_matrix_into(robot, black_box(q), black_box(m.as_mut())).ok());
+            })
+        }),
+        ("M(q) `inertia_matrix` (a new `Mat`)", "crba_ns", Box::new(move || {
             black_box(inertia_matrix(robot, black_box(q)).ok());
-        })),
-        ("M(q) `crba::<f64>`", "crba_ns", Box::new(move || {
-            black_box(crba(robot, black_box(q)).ok());
         })),
         ("S(q, q̇) `coriolis_matrix`", "computeCoriolisMatrix_ns", Box::new(move || {
             black_box(coriolis_matrix(robot, black_box(q), black_box(dq)).ok());

@@ -14,7 +14,8 @@ mod common;
 
 use common::*;
 use oracle::dynamics::{
-    christoffel_symbols, coriolis_matrix, crba, inertia_matrix, InertialParameters, Robot,
+    christoffel_symbols, coriolis_matrix, crba, gravity_jacobian, gravity_terms, inertia_matrix,
+    inertia_matrix_into, rnea, Gravity, InertialParameters, Robot,
 };
 use oracle::faer::Mat;
 use oracle::chain::Joint;
@@ -266,12 +267,79 @@ fn base_frame_crba_equals_the_link_frame_crba() {
         for q in &qs {
             let reference = reference_crba(&robot, q);
             let tol = 1e-12 * (1.0 + max_abs(&reference));
-            let m = inertia_matrix(&robot, q).unwrap();
+            // `inertia_matrix` may run the fused (FMA) clone, `crba::<f64>` runs the plain
+            // arithmetic: both agree with the link-frame reference, and with each other to
+            // round-off
+            let m = rows(&inertia_matrix(&robot, q).unwrap());
             let generic = crba(&robot, q).unwrap();
-            assert_eq!(rows(&m), generic, "inertia_matrix and crba::<f64> agree bit for bit");
-            let err = max_abs_diff(&generic, &reference);
-            assert!(err < tol, "n = {}: |M − M_ref| = {err:e}", robot.dof());
+            for (name, value) in [("inertia_matrix", &m), ("crba::<f64>", &generic)] {
+                let err = max_abs_diff(value, &reference);
+                assert!(err < tol, "n = {}: {name}: |M − M_ref| = {err:e}", robot.dof());
+            }
+            let rounding = max_abs_diff(&m, &generic);
+            assert!(
+                rounding <= 64.0 * f64::EPSILON * (1.0 + max_abs(&generic)),
+                "n = {}: fused and plain CRBA differ by {rounding:e}",
+                robot.dof()
+            );
         }
+    }
+}
+
+/// `g(q)` by composite first moments is Newton–Euler's `NE(q, 0, 0)`, on mixed
+/// revolute/prismatic robots up to 30 links and under a tilted gravity; its AD Jacobian
+/// matches central differences of it.
+#[test]
+fn composite_gravity_equals_newton_euler_at_rest() {
+    oracle::init();
+    for (robot, qs, _) in cases() {
+        let n = robot.dof();
+        let tilted = Robot::new(robot.chain().clone(), robot.bodies().to_vec(), [1.3, -2.1, -9.4]).unwrap();
+        for robot in [&robot, &tilted] {
+            for q in &qs {
+                let zero = vec![0.0; n];
+                let reference = rnea(robot, q, &zero, &zero, Gravity::On, None).unwrap();
+                let g = gravity_terms(robot, q).unwrap();
+                let err = max_abs_diff(&g, &reference);
+                assert!(err < 1e-12 * (1.0 + max_abs(&reference)), "n = {n}: |g − NE(q,0,0)| = {err:e}");
+            }
+            let q = &qs[0];
+            let (g, jac) = gravity_jacobian(robot, q).unwrap();
+            assert_eq!(g, gravity_terms(robot, q).unwrap());
+            let h = 1e-6;
+            for k in 0..n {
+                let (mut plus, mut minus) = (q.clone(), q.clone());
+                plus[k] += h;
+                minus[k] -= h;
+                let (gp, gm) = (gravity_terms(robot, &plus).unwrap(), gravity_terms(robot, &minus).unwrap());
+                for i in 0..n {
+                    let fd = (gp[i] - gm[i]) / (2.0 * h);
+                    assert!((jac[(i, k)] - fd).abs() < 1e-5 * (1.0 + fd.abs()), "n = {n}: ∂g_{i}/∂q_{k}");
+                }
+            }
+        }
+    }
+}
+
+/// `inertia_matrix_into` writes exactly `inertia_matrix` into any `n×n` view (contiguous
+/// or strided), and refuses a view of another shape without touching it.
+#[test]
+fn inertia_matrix_into_writes_the_inertia_matrix_into_any_view() {
+    oracle::init();
+    for (robot, qs, _) in cases() {
+        let n = robot.dof();
+        let expected = rows(&inertia_matrix(&robot, &qs[0]).unwrap());
+        let mut contiguous = Mat::<f64>::from_fn(n, n, |_, _| f64::NAN);
+        inertia_matrix_into(&robot, &qs[0], contiguous.as_mut()).unwrap();
+        assert_eq!(rows(&contiguous), expected, "n = {n}: contiguous");
+        // the transpose of a column-major matrix is a view with row stride ≠ 1
+        let mut storage = Mat::<f64>::from_fn(n, n, |_, _| f64::NAN);
+        inertia_matrix_into(&robot, &qs[0], storage.as_mut().transpose_mut()).unwrap();
+        assert_eq!(rows(&storage), expected, "n = {n}: strided (M is symmetric)");
+        let mut wrong = Mat::<f64>::from_fn(n, n + 1, |_, _| 7.0);
+        let err = inertia_matrix_into(&robot, &qs[0], wrong.as_mut()).unwrap_err().to_string();
+        assert!(err.contains(&format!("{n}×{n}")), "n = {n}: {err}");
+        assert!((0..n).all(|i| (0..=n).all(|j| wrong[(i, j)] == 7.0)), "left unchanged");
     }
 }
 

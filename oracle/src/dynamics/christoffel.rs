@@ -122,6 +122,6 @@ pub fn coriolis_matrix(robot: &Robot, q: &[f64], dq: &[f64]) -> Result<Mat<f64>>
     robot.chain().check_joints("q̇", dq)?;
     let n = robot.dof();
     let mut s = Mat::zeros(n, n);
-    coriolis_into(robot, q, dq, &mut s);
+    coriolis_into(robot, q, dq, &mut s.as_mut());
     Ok(s)
 }

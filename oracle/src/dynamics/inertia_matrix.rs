@@ -1,5 +1,5 @@
 //! The terms of `M(q) q̈ + c(q, q̇) + g(q) = τ`: the inertia matrix by the composite rigid
-//! body algorithm (CRBA), and `c`, `g` as special calls of Newton–Euler.
+//! body algorithm (CRBA), and `c` as a special call of Newton–Euler (`g`: [`super::gravity`]).
 //!
 //! **CRBA** (Featherstone's, in the base frame as Pinocchio's `crba` with the world
 //! convention). Spatial vectors and inertias are in base-frame axes about the base origin
@@ -16,18 +16,28 @@
 //! momentum of the subchain for a unit velocity of joint `j` (revolute: `(Ī z + h × (p × z);
 //! m p × z + z × h)`, prismatic: `(h × z; m z)`). Each `M_ij`, `i ≤ j`, is then one 6-term
 //! scalar product, computed once and written at `(i, j)` and `(j, i)`: `M` is exactly
-//! symmetric. Cost `O(n)` for the kinematics and the composites plus `n (n + 1) / 2` scalar
-//! products. The passes: `sin θ_i, cos θ_i` of every joint (independent calls, which
-//! overlap), the frames `⁰R_i, ⁰p_i`, then `s_i`, `I_i` per link, then the backward sweep;
-//! their buffers are per-thread and reused (`world::with_scratch`), so that a
-//! call allocates only its result.
+//! symmetric. Cost `O(n)` for the kinematics and the composites plus
+//! `n (n + 1) / 2` scalar products. The passes: `sin θ_i, cos θ_i` of every joint
+//! (independent calls, which overlap), one forward pass for `s_i`, the frames and `I_i`,
+//! then the backward sweep; the buffers are per-thread and reused
+//! (`world::with_scratch`), so that [`inertia_matrix_into`] allocates nothing and
+//! [`inertia_matrix`] only its result.
+//!
+//! On `f64`, a CPU with AVX2 and FMA runs a clone of the same code compiled for them, in
+//! which every product-sum `a b + c` of the kernels is one fused operation (one rounding
+//! instead of two; `world::MulAdd`), as Pinocchio's `-march=native` build does: the values
+//! differ from the plain evaluation ([`crba`], and other CPUs) by round-off only.
 
 use super::newton_euler::rnea_unchecked;
 use super::robot::Robot;
-use super::world::{dot6, joint_trig, with_scratch, SpatialInertia, Sv, WorldFrame};
-use crate::error::Result;
+use super::world::{
+    dot6_with, joint_trig, with_scratch, MulAdd, Rounded, SpatialInertia, Sv, WorldFrame,
+};
+#[cfg(target_arch = "x86_64")]
+use super::world::Fused;
+use crate::error::{OracleError, Result};
 use crate::scalar::Real;
-use faer::Mat;
+use faer::{Mat, MatMut};
 
 /// Joint `i` and link `i` in the base frame: `s_i` and `I_i` (`dynamics/world.rs`).
 #[derive(Clone, Copy)]
@@ -39,14 +49,14 @@ struct WorldLink<T> {
 /// The per-thread buffers of the CRBA ([`with_scratch`]).
 struct CrbaScratch<T> {
     trig: Vec<(T, T, T)>,
-    frames: Vec<WorldFrame<T>>,
     links: Vec<WorldLink<T>>,
-    column: Vec<T>,
+    /// Row `j` of `M`, columns `0..=j`.
+    row: Vec<T>,
 }
 
 impl<T> Default for CrbaScratch<T> {
     fn default() -> Self {
-        CrbaScratch { trig: Vec::new(), frames: Vec::new(), links: Vec::new(), column: Vec::new() }
+        CrbaScratch { trig: Vec::new(), links: Vec::new(), row: Vec::new() }
     }
 }
 
@@ -57,23 +67,38 @@ pub(crate) trait MatrixSink<T> {
 }
 
 /// A column-major `n×n` slice (for a symmetric matrix, also its row-major storage).
-pub(crate) struct Dense<'a, T>(pub &'a mut [T], pub usize);
+struct Dense<'a, T>(&'a mut [T], usize);
 
 impl<T: Copy> MatrixSink<T> for Dense<'_, T> {
     #[inline(always)]
     fn put(&mut self, j: usize, col: &[T], row: &[T]) {
         let n = self.1;
-        self.0[j * n..j * n + col.len()].copy_from_slice(col);
+        // element by element: `copy_from_slice` of a few numbers is a call to `memmove`
+        for (x, &v) in self.0[j * n..j * n + col.len()].iter_mut().zip(col) {
+            *x = v;
+        }
         for (i, &v) in row.iter().enumerate() {
             self.0[i * n + j] = v;
         }
     }
 }
 
-impl MatrixSink<f64> for Mat<f64> {
+impl MatrixSink<f64> for MatMut<'_, f64> {
     #[inline(always)]
     fn put(&mut self, j: usize, col: &[f64], row: &[f64]) {
-        self.col_as_slice_mut(j)[..col.len()].copy_from_slice(col);
+        match self.as_mut().col_mut(j).try_as_col_major_mut() {
+            Some(c) => {
+                for (x, &v) in c.as_slice_mut().iter_mut().zip(col) {
+                    *x = v;
+                }
+            }
+            None => {
+                let mut c = self.as_mut().col_mut(j);
+                for (i, &v) in col.iter().enumerate() {
+                    c[i] = v;
+                }
+            }
+        }
         let mut r = self.as_mut().row_mut(j);
         for (i, &v) in row.iter().enumerate() {
             r[i] = v;
@@ -81,39 +106,70 @@ impl MatrixSink<f64> for Mat<f64> {
     }
 }
 
-/// `M(q)` by the CRBA (module documentation) into `out`: each `M_ij`, `i ≤ j`, is computed
-/// once and written at `(i, j)` and `(j, i)` (exactly symmetric). `q` must have length `n`.
+/// `M(q)` by the CRBA (module documentation) into `out`, with `a b + c` evaluated by `M`:
+/// each `M_ij`, `i ≤ j`, is computed once and written at `(i, j)` and `(j, i)` (exactly
+/// symmetric). `q` must have length `n`.
+#[inline(always)]
+fn crba_sweep<T: Real, M: MulAdd>(
+    robot: &Robot,
+    q: &[T],
+    w: &mut CrbaScratch<T>,
+    out: &mut impl MatrixSink<T>,
+) {
+    let n = robot.dof();
+    let dh = robot.dh();
+    w.trig.clear();
+    for (c, &qi) in dh.iter().zip(q) {
+        w.trig.push(joint_trig(c, qi));
+    }
+    // one forward pass: s_i from frame i−1, then frame i and I_i
+    w.links.clear();
+    let mut frame = WorldFrame::base();
+    for ((c, b), &t) in dh.iter().zip(robot.body_constants()).zip(&w.trig) {
+        let s = frame.joint_motion_with::<M>(c.joint);
+        frame = frame.next_with::<M>(c, t);
+        w.links.push(WorldLink { s, inertia: frame.inertia_with::<M>(b) });
+    }
+    // backward: I^C_j, f = I^C_j s_j, then M_ij = s_iᵀ f (i ≤ j)
+    w.row.clear();
+    w.row.resize(n, T::from(0.0));
+    let mut composite = SpatialInertia::zero();
+    for (j, link) in w.links.iter().enumerate().rev() {
+        composite.add_assign(&link.inertia);
+        let f = composite.apply_with::<M>(&link.s);
+        let row = &mut w.row[..=j];
+        for (x, other) in row.iter_mut().zip(&w.links) {
+            *x = dot6_with::<M, T>(&other.s, &f);
+        }
+        out.put(j, row, &row[..j]);
+    }
+}
+
+/// `M(q)` on any [`Real`] scalar into `out`, plain arithmetic ([`Rounded`]).
 pub(crate) fn crba_into<T: Real>(robot: &Robot, q: &[T], out: &mut impl MatrixSink<T>) {
-    with_scratch(|w: &mut CrbaScratch<T>| {
-        let n = robot.dof();
-        let dh = robot.dh();
-        w.trig.clear();
-        w.trig.extend(dh.iter().zip(q).map(|(c, &qi)| joint_trig(c, qi)));
-        // frames 0..=n, then s_i from frame i−1 and I_i from frame i
-        w.frames.clear();
-        let mut frame = WorldFrame::base();
-        w.frames.push(frame);
-        for (c, &t) in dh.iter().zip(&w.trig) {
-            frame = frame.next(c, t);
-            w.frames.push(frame);
+    with_scratch(|w: &mut CrbaScratch<T>| crba_sweep::<T, Rounded>(robot, q, w, out))
+}
+
+/// `M(q)` of `f64` into `out`; on a CPU with AVX2 and FMA in a clone compiled for them,
+/// where each product-sum `a b + c` of the kernels is one fused operation (one rounding
+/// instead of two: the values differ from [`Rounded`] arithmetic by round-off only), as
+/// Pinocchio's `-march=native` build does. Other CPUs run the plain code.
+fn crba_f64(robot: &Robot, q: &[f64], mut out: MatMut<'_, f64>) {
+    with_scratch(|w: &mut CrbaScratch<f64>| {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
+        {
+            // SAFETY: the CPU has the features the clone is compiled for (checked above).
+            return unsafe { crba_fused(robot, q, w, out) };
         }
-        w.links.clear();
-        for ((c, b), pair) in dh.iter().zip(robot.body_constants()).zip(w.frames.windows(2)) {
-            w.links.push(WorldLink { s: pair[0].joint_motion(c.joint), inertia: pair[1].inertia(b) });
-        }
-        w.column.clear();
-        w.column.resize(n, T::from(0.0));
-        let mut composite = SpatialInertia::zero();
-        for (j, link) in w.links.iter().enumerate().rev() {
-            composite.add_assign(&link.inertia);
-            let f = composite.apply(&link.s);
-            let upper = &mut w.column[..=j];
-            for (x, other) in upper.iter_mut().zip(&w.links) {
-                *x = dot6(&other.s, &f);
-            }
-            out.put(j, upper, &upper[..j]);
-        }
+        crba_sweep::<f64, Rounded>(robot, q, w, &mut out)
     })
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn crba_fused(robot: &Robot, q: &[f64], w: &mut CrbaScratch<f64>, mut out: MatMut<'_, f64>) {
+    crba_sweep::<f64, Fused>(robot, q, w, &mut out)
 }
 
 /// `M(q)` on any [`Real`] scalar, row-major `n×n`; `q` must have length `n`.
@@ -124,46 +180,39 @@ pub(crate) fn crba_unchecked<T: Real>(robot: &Robot, q: &[T]) -> Vec<T> {
     m
 }
 
-/// `M(q)` on any [`Real`] scalar (row-major `n×n`); only the length of `q` is checked.
+/// `M(q)` on any [`Real`] scalar (row-major `n×n`), in plain arithmetic; only the length
+/// of `q` is checked.
 pub fn crba<T: Real>(robot: &Robot, q: &[T]) -> Result<Vec<T>> {
     crate::error::ensure_len("q", robot.dof(), q.len())?;
     Ok(crba_unchecked(robot, q))
 }
 
 /// The joint-space inertia matrix `M(q)` (symmetric, positive definite for a physical
-/// robot): kinetic energy `T = ½ q̇ᵀ M(q) q̇`.
+/// robot): kinetic energy `T = ½ q̇ᵀ M(q) q̇`. A new matrix per call; in a loop,
+/// [`inertia_matrix_into`] reuses one.
 pub fn inertia_matrix(robot: &Robot, q: &[f64]) -> Result<Mat<f64>> {
     robot.chain().check_joints("q", q)?;
     let n = robot.dof();
     let mut m = Mat::zeros(n, n);
-    crba_into(robot, q, &mut m);
+    crba_f64(robot, q, m.as_mut());
     Ok(m)
 }
 
-/// Gravity terms `g(q) = NE(q, 0, 0) = (∂U/∂q)ᵀ`, with the robot's gravity vector.
-pub fn gravity_terms(robot: &Robot, q: &[f64]) -> Result<Vec<f64>> {
-    robot.chain().check_joints("q", q)?;
-    Ok(rnea_unchecked(robot, q, None, None, robot.gravity(), None))
-}
-
-/// `g(q)` and its exact Jacobian `∂g/∂q` (the Hessian of `U`, symmetric): column `k` is the
-/// derivative part of `NE(q + ε e_k, 0, 0)` on dual numbers (forward-mode AD, `n` passes).
-pub fn gravity_jacobian(robot: &Robot, q: &[f64]) -> Result<(Vec<f64>, Mat<f64>)> {
+/// [`inertia_matrix`] written into `out` (`n×n`, any strides), allocating nothing once the
+/// thread's buffers are warm: Pinocchio's `crba(model, data, q)` into `data.M`, with both
+/// triangles filled. On an error `out` is left unchanged.
+pub fn inertia_matrix_into(robot: &Robot, q: &[f64], out: MatMut<'_, f64>) -> Result<()> {
     robot.chain().check_joints("q", q)?;
     let n = robot.dof();
-    let mut g = vec![0.0; n];
-    let mut jac = Mat::zeros(n, n);
-    let mut dir = vec![0.0; n];
-    for k in 0..n {
-        dir[k] = 1.0;
-        let tau = rnea_unchecked(robot, &crate::scalar::seed(q, &dir), None, None, robot.gravity(), None);
-        dir[k] = 0.0;
-        for i in 0..n {
-            jac[(i, k)] = tau[i].eps;
-            g[i] = tau[i].re;
-        }
+    if (out.nrows(), out.ncols()) != (n, n) {
+        return Err(OracleError::Shape {
+            what: "the output of inertia_matrix_into".into(),
+            expected: format!("{n}×{n}"),
+            got: format!("{}×{}", out.nrows(), out.ncols()),
+        });
     }
-    Ok((g, jac))
+    crba_f64(robot, q, out);
+    Ok(())
 }
 
 /// Centrifugal and Coriolis terms `c(q, q̇) = NE_0(q, q̇, 0)` (quadratic in `q̇`).

@@ -19,7 +19,8 @@
 //! | [`body`] | [`RigidBody`], physical-consistency checks, standard parameters |
 //! | [`robot`] | [`Robot`] = chain + bodies + gravity |
 //! | [`newton_euler`] | `NE_α(q, q̇, q̈; F_e)` |
-//! | [`inertia_matrix`](mod@inertia_matrix) | `M(q)` by CRBA (base frame), `g(q)`, `c(q, q̇)` |
+//! | [`inertia_matrix`](mod@inertia_matrix) | `M(q)` by CRBA (base frame), `c(q, q̇)` |
+//! | [`gravity`] | `g(q)` and `∂g/∂q` by composite first moments (base frame) |
 //! | [`christoffel`] | `∂M/∂q_k`, `Ṁ`, `Γ_ijk` (exact, AD), `S(q, q̇)` |
 //! | [`coriolis`] | `S(q, q̇)` in `O(n²)` (Echeandia–Wensing, Pinocchio's `computeCoriolisMatrix`) |
 //! | [`energy`](mod@energy) | `T`, `U`, `E`, `∂U/∂q` |
@@ -29,6 +30,7 @@ pub mod body;
 pub mod christoffel;
 pub mod coriolis;
 pub mod energy;
+pub mod gravity;
 pub mod inertia_matrix;
 pub(crate) mod link_frame;
 pub mod newton_euler;
@@ -42,7 +44,8 @@ pub use christoffel::{
     inertia_matrix_rate, mdot, ChristoffelSymbols,
 };
 pub use energy::{energy, kinetic_energy, potential_energy, potential_energy_gradient, Energy};
-pub use inertia_matrix::{crba, gravity_jacobian, gravity_terms, inertia_matrix, velocity_terms};
+pub use gravity::{gravity_jacobian, gravity_terms};
+pub use inertia_matrix::{crba, inertia_matrix, inertia_matrix_into, velocity_terms};
 pub use newton_euler::{inverse_dynamics, rnea, Gravity, Wrench};
 pub use robot::Robot;
 pub use simulate::{forward_dynamics, simulate, Trajectory};

@@ -43,16 +43,94 @@ use super::link_frame::DhConstants;
 use crate::chain::Joint;
 use crate::scalar::Real;
 use crate::vec3::Vec3;
-use std::any::Any;
+use std::any::{Any, TypeId};
 use std::cell::RefCell;
 
 /// A spatial 6-vector, angular part first.
 pub(crate) type Sv<T> = [T; 6];
 
+/// How a kernel evaluates `a b + c`. The kernels below are written once, generic over it;
+/// the two evaluations run the same expression trees (`a b + c` only where the formula
+/// has a product added to something), so [`Rounded`] is the plain left-to-right `f64`
+/// arithmetic and [`Fused`] the same with one rounding per product-sum.
+pub(crate) trait MulAdd {
+    /// `a b + c`.
+    fn madd<T: Real>(a: T, b: T, c: T) -> T;
+    /// `a b + c d` (fused: `madd(a, b, c d)`).
+    fn dot2<T: Real>(a: T, b: T, c: T, d: T) -> T {
+        Self::madd(a, b, c * d)
+    }
+    /// `a b − c d` (fused: `madd(a, b, −(c d))`).
+    fn det2<T: Real>(a: T, b: T, c: T, d: T) -> T {
+        Self::madd(a, b, -(c * d))
+    }
+    /// `x − a b` (fused: `madd(−a, b, x)`).
+    fn sub_mul<T: Real>(x: T, a: T, b: T) -> T {
+        Self::madd(-a, b, x)
+    }
+}
+
+/// `a b + c` rounded twice: any CPU, any scalar.
+pub(crate) enum Rounded {}
+
+impl MulAdd for Rounded {
+    #[inline(always)]
+    fn madd<T: Real>(a: T, b: T, c: T) -> T {
+        a * b + c
+    }
+    #[inline(always)]
+    fn dot2<T: Real>(a: T, b: T, c: T, d: T) -> T {
+        a * b + c * d
+    }
+    #[inline(always)]
+    fn det2<T: Real>(a: T, b: T, c: T, d: T) -> T {
+        a * b - c * d
+    }
+    #[inline(always)]
+    fn sub_mul<T: Real>(x: T, a: T, b: T) -> T {
+        x - a * b
+    }
+}
+
+/// `a b + c` fused (`mul_add`, one rounding): only for code compiled with the FMA
+/// instructions (`#[target_feature(enable = "fma")]`), where it is one instruction;
+/// elsewhere `mul_add` is a library call.
+pub(crate) enum Fused {}
+
+impl MulAdd for Fused {
+    #[inline(always)]
+    fn madd<T: Real>(a: T, b: T, c: T) -> T {
+        a.mul_add(b, c)
+    }
+}
+
+/// `(f(0), f(1), f(2))`.
+#[inline(always)]
+fn vec3_from<T>(f: impl Fn(usize) -> T) -> Vec3<T> {
+    Vec3([f(0), f(1), f(2)])
+}
+
+/// `a × b`.
+#[inline(always)]
+fn cross<M: MulAdd, T: Real>(a: Vec3<T>, b: Vec3<T>) -> Vec3<T> {
+    let ([a0, a1, a2], [b0, b1, b2]) = (a.0, b.0);
+    Vec3([M::det2(a1, b2, a2, b1), M::det2(a2, b0, a0, b2), M::det2(a0, b1, a1, b0)])
+}
+
 /// `aᵀ b` of two spatial vectors.
 #[inline(always)]
 pub(crate) fn dot6<T: Real>(a: &Sv<T>, b: &Sv<T>) -> T {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
+    dot6_with::<Rounded, T>(a, b)
+}
+
+/// `aᵀ b`, summed left to right.
+#[inline(always)]
+pub(crate) fn dot6_with<M: MulAdd, T: Real>(a: &Sv<T>, b: &Sv<T>) -> T {
+    let mut sum = a[0] * b[0];
+    for k in 1..6 {
+        sum = M::madd(a[k], b[k], sum);
+    }
+    sum
 }
 
 /// The angular (`[0..3]`) and linear (`[3..6]`) halves.
@@ -85,13 +163,15 @@ impl<T: Real> Sym3<T> {
     /// `S v`.
     #[inline(always)]
     pub fn mul_vec(&self, v: Vec3<T>) -> Vec3<T> {
+        self.mul_vec_with::<Rounded>(v)
+    }
+    /// `S v`, each row summed left to right.
+    #[inline(always)]
+    pub fn mul_vec_with<M: MulAdd>(&self, v: Vec3<T>) -> Vec3<T> {
         let [xx, xy, xz, yy, yz, zz] = self.0;
         let [x, y, z] = v.0;
-        Vec3([
-            xx * x + xy * y + xz * z,
-            xy * x + yy * y + yz * z,
-            xz * x + yz * y + zz * z,
-        ])
+        let row = |a: T, b: T, c: T| M::madd(c, z, M::madd(b, y, a * x));
+        Vec3([row(xx, xy, xz), row(xy, yy, yz), row(xz, yz, zz)])
     }
     #[inline(always)]
     pub fn add_assign(&mut self, o: &Self) {
@@ -121,11 +201,15 @@ impl<T: Real> SpatialInertia<T> {
     /// The momentum `I v = (Ī ω + h × u; m u + ω × h)` of the motion `v = (ω; u)`.
     #[inline(always)]
     pub fn apply(&self, v: &Sv<T>) -> Sv<T> {
+        self.apply_with::<Rounded>(v)
+    }
+    /// [`Self::apply`] with `a b + c` evaluated by `M`.
+    #[inline(always)]
+    pub fn apply_with<M: MulAdd>(&self, v: &Sv<T>) -> Sv<T> {
         let (w, u) = halves(v);
-        join(
-            self.inertia.mul_vec(w) + self.h.cross(u),
-            u.scale(self.mass) + w.cross(self.h),
-        )
+        let (moment, cross_wh) = (self.inertia.mul_vec_with::<M>(w), cross::<M, T>(w, self.h));
+        let linear = vec3_from(|k| M::madd(u[k], self.mass, cross_wh[k]));
+        join(moment + cross::<M, T>(self.h, u), linear)
     }
     #[inline(always)]
     pub fn add_assign(&mut self, o: &Self) {
@@ -136,16 +220,24 @@ impl<T: Real> SpatialInertia<T> {
 }
 
 /// A link's body as the recursions need it, in frame `i`: mass, centre of mass, and the
-/// barycentric inertia (its symmetric part) split as `I_c = λ 𝟙 + g₁ g₁ᵀ + g₂ g₂ᵀ`, with `λ`
-/// the smallest principal moment and `g_k = √(λ_k − λ) e_k` along the other two principal
-/// axes (cached by [`super::Robot`]). Rotated to the base frame, `R I_c Rᵀ = λ 𝟙 + G₁ G₁ᵀ +
-/// G₂ G₂ᵀ` with `G_k = R g_k`: two products by `R` instead of a full similarity.
+/// barycentric inertia (its symmetric part) split about its **middle** principal moment
+/// `λ₂` (`λ₁ ≤ λ₂ ≤ λ₃`, axes `e_k`):
+///
+/// ```text
+/// I_c = λ₂ 𝟙 + g₊ g₊ᵀ − g₋ g₋ᵀ,   g₊ = √(λ₃ − λ₂) e₃,   g₋ = √(λ₂ − λ₁) e₁
+/// ```
+///
+/// (cached by [`super::Robot`]). Rotated to the base frame, `R I_c Rᵀ = λ₂ 𝟙 + G₊ G₊ᵀ −
+/// G₋ G₋ᵀ` with `G = R g`: at most two products by `R` instead of a full similarity, one
+/// for an axisymmetric body (two equal moments, e.g. a cylinder), none for a sphere or a
+/// point mass; a term that is exactly zero is left out.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct BodyConstants {
     pub mass: f64,
     pub com: [f64; 3],
     pub lambda: f64,
-    pub g: [[f64; 3]; 2],
+    pub plus: Option<[f64; 3]>,
+    pub minus: Option<[f64; 3]>,
 }
 
 impl BodyConstants {
@@ -160,12 +252,18 @@ impl BodyConstants {
         let (values, vectors) = jacobi_eigen(a);
         let mut order = [0, 1, 2];
         order.sort_by(|&x, &y| values[x].total_cmp(&values[y]));
-        let lambda = values[order[0]];
-        let g = [order[1], order[2]].map(|k| {
-            let w = (values[k] - lambda).max(0.0).sqrt();
-            [vectors[0][k] * w, vectors[1][k] * w, vectors[2][k] * w]
-        });
-        BodyConstants { mass: b.mass, com: b.com, lambda, g }
+        let lambda = values[order[1]];
+        let term = |k: usize, gap: f64| {
+            let w = gap.max(0.0).sqrt();
+            (w > 0.0).then(|| [vectors[0][k] * w, vectors[1][k] * w, vectors[2][k] * w])
+        };
+        BodyConstants {
+            mass: b.mass,
+            com: b.com,
+            lambda,
+            plus: term(order[2], values[order[2]] - lambda),
+            minus: term(order[0], lambda - values[order[0]]),
+        }
     }
 }
 
@@ -245,15 +343,23 @@ impl<T: Real> WorldFrame<T> {
 
     /// Frame `i` from frame `i−1` (`self`), the DH row of link `i` and its [`joint_trig`].
     #[inline(always)]
-    pub fn next(&self, c: &DhConstants, (st, ct, d): (T, T, T)) -> Self {
-        let (sa, ca) = (T::from(c.sin_alpha), T::from(c.cos_alpha));
-        let x = self.x.scale(ct) + self.y.scale(st);
-        let y = self.y.scale(ct) - self.x.scale(st);
+    pub fn next(&self, c: &DhConstants, trig: (T, T, T)) -> Self {
+        self.next_with::<Rounded>(c, trig)
+    }
+    /// [`Self::next`] with `a b + c` evaluated by `M`.
+    #[inline(always)]
+    pub fn next_with<M: MulAdd>(&self, c: &DhConstants, (st, ct, d): (T, T, T)) -> Self {
+        let (sa, ca, a) = (T::from(c.sin_alpha), T::from(c.cos_alpha), T::from(c.a));
+        // u s ± v t, componentwise
+        let sum = |u: Vec3<T>, s: T, v: Vec3<T>, t: T| vec3_from(|k| M::dot2(u[k], s, v[k], t));
+        let diff = |u: Vec3<T>, s: T, v: Vec3<T>, t: T| vec3_from(|k| M::det2(u[k], s, v[k], t));
+        let x = sum(self.x, ct, self.y, st);
+        let y = diff(self.y, ct, self.x, st);
         WorldFrame {
             x,
-            y: y.scale(ca) + self.z.scale(sa),
-            z: self.z.scale(ca) - y.scale(sa),
-            p: self.p + x.scale(T::from(c.a)) + self.z.scale(d),
+            y: sum(y, ca, self.z, sa),
+            z: diff(self.z, ca, y, sa),
+            p: vec3_from(|k| M::madd(self.z[k], d, M::madd(x[k], a, self.p[k]))),
         }
     }
 
@@ -261,44 +367,64 @@ impl<T: Real> WorldFrame<T> {
     /// origin: `(z; p × z)` (revolute) or `(0; z)` (prismatic).
     #[inline(always)]
     pub fn joint_motion(&self, joint: Joint) -> Sv<T> {
+        self.joint_motion_with::<Rounded>(joint)
+    }
+    /// [`Self::joint_motion`] with `a b + c` evaluated by `M`.
+    #[inline(always)]
+    pub fn joint_motion_with<M: MulAdd>(&self, joint: Joint) -> Sv<T> {
         match joint {
-            Joint::Revolute => join(self.z, self.p.cross(self.z)),
+            Joint::Revolute => join(self.z, cross::<M, T>(self.p, self.z)),
             Joint::Prismatic => join(Vec3::zero(), self.z),
         }
     }
 
     /// The spatial inertia about `O_0` of a body given in this frame: `h = m c` with
-    /// `c = p + R c_i`, and `Ī = R I_c Rᵀ + m (cᵀc 𝟙 − c cᵀ) = (λ + hᵀc) 𝟙 + G₁ G₁ᵀ + G₂ G₂ᵀ −
-    /// h cᵀ` ([`BodyConstants`]).
+    /// `c = p + R c_i`, and `Ī = R I_c Rᵀ + m (cᵀc 𝟙 − c cᵀ) = (λ₂ + hᵀc) 𝟙 + G₊ G₊ᵀ −
+    /// G₋ G₋ᵀ − h cᵀ` ([`BodyConstants`]).
     #[inline(always)]
     pub fn inertia(&self, b: &BodyConstants) -> SpatialInertia<T> {
+        self.inertia_with::<Rounded>(b)
+    }
+    /// [`Self::inertia`] with `a b + c` evaluated by `M`.
+    #[inline(always)]
+    pub fn inertia_with<M: MulAdd>(&self, b: &BodyConstants) -> SpatialInertia<T> {
+        // R v = (x v₀ + y v₁) + z v₂
         let local = |v: &[f64; 3]| {
-            self.x.scale(T::from(v[0])) + self.y.scale(T::from(v[1])) + self.z.scale(T::from(v[2]))
+            let (v0, v1, v2) = (T::from(v[0]), T::from(v[1]), T::from(v[2]));
+            vec3_from(|k| M::madd(self.z[k], v2, M::madd(self.y[k], v1, self.x[k] * v0)))
         };
         let m = T::from(b.mass);
         let c = self.p + local(&b.com);
         let h = c.scale(m);
-        let (g1, g2) = (local(&b.g[0]), local(&b.g[1]));
-        let sigma = T::from(b.lambda) + h.dot(c);
-        let e = |p: usize, q: usize| g1[p] * g1[q] + g2[p] * g2[q] - h[p] * c[q];
+        let sigma = T::from(b.lambda) + M::madd(h[2], c[2], M::madd(h[1], c[1], h[0] * c[0]));
+        // the upper triangle of −h cᵀ (= −m c cᵀ), then + G₊ G₊ᵀ and − G₋ G₋ᵀ
+        const UPPER: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)];
+        let hn = -h;
+        let mut e = [hn[0] * c[0], hn[0] * c[1], hn[0] * c[2], hn[1] * c[1], hn[1] * c[2], hn[2] * c[2]];
+        if let Some(g) = &b.plus {
+            let g = local(g);
+            for (x, (p, q)) in e.iter_mut().zip(UPPER) {
+                *x = M::madd(g[p], g[q], *x);
+            }
+        }
+        if let Some(g) = &b.minus {
+            let g = local(g);
+            for (x, (p, q)) in e.iter_mut().zip(UPPER) {
+                *x = M::sub_mul(*x, g[p], g[q]);
+            }
+        }
+        let [xx, xy, xz, yy, yz, zz] = e;
         SpatialInertia {
             mass: m,
             h,
-            inertia: Sym3([
-                e(0, 0) + sigma,
-                e(0, 1),
-                e(0, 2),
-                e(1, 1) + sigma,
-                e(1, 2),
-                e(2, 2) + sigma,
-            ]),
+            inertia: Sym3([xx + sigma, xy, xz, yy + sigma, yz, zz + sigma]),
         }
     }
 }
 
 thread_local! {
-    /// One buffer set per type of [`with_scratch`], kept by each thread.
-    static SCRATCH: RefCell<Vec<Box<dyn Any>>> = const { RefCell::new(Vec::new()) };
+    /// One buffer set per type of [`with_scratch`], kept by each thread with its type's id.
+    static SCRATCH: RefCell<Vec<(TypeId, Box<dyn Any>)>> = const { RefCell::new(Vec::new()) };
 }
 
 /// Runs `f` on this thread's buffers of type `W` (made with `W::default()` on first use,
@@ -306,17 +432,18 @@ thread_local! {
 /// while the buffers are in use gets fresh ones.
 pub(crate) fn with_scratch<W: Default + 'static, R>(f: impl FnOnce(&mut W) -> R) -> R {
     let mut f = Some(f);
+    let id = TypeId::of::<W>();
     let reused = SCRATCH
         .try_with(|cell| {
             let mut all = cell.try_borrow_mut().ok()?;
-            let k = match all.iter().position(|b| b.is::<W>()) {
+            let k = match all.iter().position(|(t, _)| *t == id) {
                 Some(k) => k,
                 None => {
-                    all.push(Box::new(W::default()));
+                    all.push((id, Box::new(W::default())));
                     all.len() - 1
                 }
             };
-            let w = all[k].downcast_mut::<W>()?;
+            let w = all[k].1.downcast_mut::<W>()?;
             Some((f.take()?)(w))
         })
         .ok()
@@ -343,11 +470,11 @@ mod tests {
         for inertia in tensors {
             let b = BodyConstants::new(&RigidBody { mass: 1.0, com: [0.0; 3], inertia });
             let scale = inertia.as_flattened().iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            let [plus, minus] = [b.plus, b.minus].map(|g| g.unwrap_or([0.0; 3]));
             for p in 0..3 {
                 for q in 0..3 {
-                    let rebuilt = if p == q { b.lambda } else { 0.0 }
-                        + b.g[0][p] * b.g[0][q]
-                        + b.g[1][p] * b.g[1][q];
+                    let rebuilt = if p == q { b.lambda } else { 0.0 } + plus[p] * plus[q]
+                        - minus[p] * minus[q];
                     assert!(
                         (rebuilt - inertia[p][q]).abs() <= 4.0 * f64::EPSILON * scale,
                         "{inertia:?}: [{p}][{q}] {rebuilt} vs {}",
@@ -356,5 +483,20 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn repeated_principal_moments_need_fewer_terms() {
+        let terms = |inertia: [[f64; 3]; 3]| {
+            let b = BodyConstants::new(&RigidBody { mass: 1.0, com: [0.0; 3], inertia });
+            usize::from(b.plus.is_some()) + usize::from(b.minus.is_some())
+        };
+        let diag = |a: f64, b: f64, c: f64| [[a, 0.0, 0.0], [0.0, b, 0.0], [0.0, 0.0, c]];
+        assert_eq!(terms(diag(0.13, 0.524, 0.539)), 2, "three distinct moments");
+        assert_eq!(terms(diag(1.8e-3, 1.3e-3, 1.8e-3)), 1, "a cylinder about y");
+        assert_eq!(terms(diag(1.5e-4, 1.5e-4, 4e-5)), 1, "a cylinder about z");
+        assert_eq!(terms(diag(0.0, 0.35, 0.0)), 1, "a rod");
+        assert_eq!(terms(diag(0.2, 0.2, 0.2)), 0, "a sphere");
+        assert_eq!(terms(diag(0.0, 0.0, 0.0)), 0, "a point mass");
     }
 }
