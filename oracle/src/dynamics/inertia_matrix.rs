@@ -131,8 +131,10 @@ fn crba_sweep<T: Real, M: MulAdd>(
         w.links.push(WorldLink { s, inertia: frame.inertia_with::<M>(b) });
     }
     // backward: I^C_j, f = I^C_j s_j, then M_ij = s_iᵀ f (i ≤ j)
-    w.row.clear();
-    w.row.resize(n, T::from(0.0));
+    // entries 0..=j of the row are written before they are read: no clearing per call
+    if w.row.len() < n {
+        w.row.resize(n, T::from(0.0));
+    }
     let mut composite = SpatialInertia::zero();
     for (j, link) in w.links.iter().enumerate().rev() {
         composite.add_assign(&link.inertia);
