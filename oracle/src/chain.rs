@@ -70,6 +70,8 @@ impl DhLink {
 #[serde(try_from = "Vec<DhLink>", into = "Vec<DhLink>")]
 pub struct Chain {
     links: Vec<DhLink>,
+    /// `(sin α_i, cos α_i)` of every row, evaluated once.
+    alpha_trig: Vec<(f64, f64)>,
 }
 
 impl Chain {
@@ -84,7 +86,8 @@ impl Chain {
         for (i, l) in links.iter().enumerate() {
             ensure_finite(&format!("DH row of link {}", i + 1), &[l.alpha, l.a, l.d, l.theta])?;
         }
-        Ok(Chain { links })
+        let alpha_trig = links.iter().map(|l| (l.alpha.sin(), l.alpha.cos())).collect();
+        Ok(Chain { links, alpha_trig })
     }
 
     /// The planar nR arm with the given link lengths (`α = d = θ₀ = 0`, `a_i = l_i`).
@@ -106,6 +109,12 @@ impl Chain {
     /// The DH rows of links `1..=n` (index `i − 1` holds link `i`).
     pub fn links(&self) -> &[DhLink] {
         &self.links
+    }
+
+    /// `(sin α_i, cos α_i)` of every row, the values [`crate::kinematics::dh_transform`]
+    /// computes.
+    pub(crate) fn alpha_trig(&self) -> &[(f64, f64)] {
+        &self.alpha_trig
     }
 
     /// Checks that a joint vector has `n` finite entries.

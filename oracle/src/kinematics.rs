@@ -48,9 +48,15 @@ impl<T: Real> Pose<T> {
 
 /// The DH transform `A_i(q_i) = Rot_z(θ) Trans_z(d) Trans_x(a) Rot_x(α)`.
 pub fn dh_transform<T: Real>(link: &DhLink, q: T) -> Pose<T> {
+    dh_transform_with(link, q, (link.alpha.sin(), link.alpha.cos()))
+}
+
+/// [`dh_transform`] with `(sin α, cos α)` given (a chain caches them, `Chain::alpha_trig`).
+#[inline]
+fn dh_transform_with<T: Real>(link: &DhLink, q: T, (sin_alpha, cos_alpha): (f64, f64)) -> Pose<T> {
     let (theta, d) = link.theta_d(q);
     let (st, ct) = theta.sin_cos();
-    let (sa, ca) = (T::from(link.alpha.sin()), T::from(link.alpha.cos()));
+    let (sa, ca) = (T::from(sin_alpha), T::from(cos_alpha));
     let a = T::from(link.a);
     let z = T::from(0.0);
     Pose {
@@ -64,8 +70,8 @@ pub fn frames<T: Real>(chain: &Chain, q: &[T]) -> Vec<Pose<T>> {
     let mut out = Vec::with_capacity(chain.dof() + 1);
     let mut pose = Pose::identity();
     out.push(pose);
-    for (link, &qi) in chain.links().iter().zip(q) {
-        pose = pose.compose(&dh_transform(link, qi));
+    for ((link, &trig), &qi) in chain.links().iter().zip(chain.alpha_trig()).zip(q) {
+        pose = pose.compose(&dh_transform_with(link, qi, trig));
         out.push(pose);
     }
     out
@@ -115,11 +121,11 @@ pub fn jacobian(chain: &Chain, q: &[f64]) -> Result<Mat<f64>> {
     let n = chain.dof();
     let mut j = Mat::<f64>::zeros(6, n);
     let mut pose = Pose::identity();
-    for (c, (link, &qi)) in chain.links().iter().zip(q).enumerate() {
+    for (c, ((link, &trig), &qi)) in chain.links().iter().zip(chain.alpha_trig()).zip(q).enumerate() {
         let col = j.col_as_slice_mut(c);
         col[..3].copy_from_slice(&pose.pos.0);
         col[3..].copy_from_slice(&pose.z().0);
-        pose = pose.compose(&dh_transform(link, qi));
+        pose = pose.compose(&dh_transform_with(link, qi, trig));
     }
     let p = pose.pos;
     for (c, link) in chain.links().iter().enumerate() {
