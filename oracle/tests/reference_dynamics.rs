@@ -267,21 +267,11 @@ fn base_frame_crba_equals_the_link_frame_crba() {
         for q in &qs {
             let reference = reference_crba(&robot, q);
             let tol = 1e-12 * (1.0 + max_abs(&reference));
-            // `inertia_matrix` may run the fused (FMA) clone, `crba::<f64>` runs the plain
-            // arithmetic: both agree with the link-frame reference, and with each other to
-            // round-off
-            let m = rows(&inertia_matrix(&robot, q).unwrap());
+            let m = inertia_matrix(&robot, q).unwrap();
             let generic = crba(&robot, q).unwrap();
-            for (name, value) in [("inertia_matrix", &m), ("crba::<f64>", &generic)] {
-                let err = max_abs_diff(value, &reference);
-                assert!(err < tol, "n = {}: {name}: |M − M_ref| = {err:e}", robot.dof());
-            }
-            let rounding = max_abs_diff(&m, &generic);
-            assert!(
-                rounding <= 64.0 * f64::EPSILON * (1.0 + max_abs(&generic)),
-                "n = {}: fused and plain CRBA differ by {rounding:e}",
-                robot.dof()
-            );
+            assert_eq!(rows(&m), generic, "inertia_matrix and crba::<f64> agree bit for bit");
+            let err = max_abs_diff(&generic, &reference);
+            assert!(err < tol, "n = {}: |M − M_ref| = {err:e}", robot.dof());
         }
     }
 }

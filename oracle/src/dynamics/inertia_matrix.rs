@@ -26,7 +26,7 @@
 //! On `f64`, a CPU with AVX2 and FMA runs a clone of the same code compiled for them, in
 //! which every product-sum `a b + c` of the kernels is one fused operation (one rounding
 //! instead of two; `world::MulAdd`), as Pinocchio's `-march=native` build does: the values
-//! differ from the plain evaluation ([`crba`], and other CPUs) by round-off only.
+//! differ from the plain evaluation (other CPUs, dual numbers) by round-off only.
 
 use super::newton_euler::rnea_unchecked;
 use super::robot::Robot;
@@ -38,6 +38,7 @@ use super::world::Fused;
 use crate::error::{OracleError, Result};
 use crate::scalar::Real;
 use faer::{Mat, MatMut};
+use std::any::TypeId;
 
 /// Joint `i` and link `i` in the base frame: `s_i` and `I_i` (`dynamics/world.rs`).
 #[derive(Clone, Copy)]
@@ -156,34 +157,46 @@ pub(crate) fn crba_into<T: Real>(robot: &Robot, q: &[T], out: &mut impl MatrixSi
 /// where each product-sum `a b + c` of the kernels is one fused operation (one rounding
 /// instead of two: the values differ from [`Rounded`] arithmetic by round-off only), as
 /// Pinocchio's `-march=native` build does. Other CPUs run the plain code.
-fn crba_f64(robot: &Robot, q: &[f64], mut out: MatMut<'_, f64>) {
+fn crba_f64(robot: &Robot, q: &[f64], out: &mut impl MatrixSink<f64>) {
     with_scratch(|w: &mut CrbaScratch<f64>| {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
-        {
+        if fma_available() {
             // SAFETY: the CPU has the features the clone is compiled for (checked above).
             return unsafe { crba_fused(robot, q, w, out) };
         }
-        crba_sweep::<f64, Rounded>(robot, q, w, &mut out)
+        crba_sweep::<f64, Rounded>(robot, q, w, out)
     })
+}
+
+/// Whether this CPU runs the AVX2 + FMA clone.
+#[cfg(target_arch = "x86_64")]
+fn fma_available() -> bool {
+    std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn crba_fused(robot: &Robot, q: &[f64], w: &mut CrbaScratch<f64>, mut out: MatMut<'_, f64>) {
-    crba_sweep::<f64, Fused>(robot, q, w, &mut out)
+fn crba_fused(robot: &Robot, q: &[f64], w: &mut CrbaScratch<f64>, out: &mut impl MatrixSink<f64>) {
+    crba_sweep::<f64, Fused>(robot, q, w, out)
 }
 
-/// `M(q)` on any [`Real`] scalar, row-major `n×n`; `q` must have length `n`.
+/// `M(q)` on any [`Real`] scalar, row-major `n×n`; `q` must have length `n`. On `f64` this
+/// is the evaluation of [`inertia_matrix`] (the same numbers, bit for bit).
 pub(crate) fn crba_unchecked<T: Real>(robot: &Robot, q: &[T]) -> Vec<T> {
     let n = robot.dof();
+    if TypeId::of::<T>() == TypeId::of::<f64>() {
+        // `value` and `T::from` are the identity on `f64`
+        let q: Vec<f64> = q.iter().map(|x| x.value()).collect();
+        let mut m = vec![0.0; n * n];
+        crba_f64(robot, &q, &mut Dense(&mut m, n));
+        return m.into_iter().map(T::from).collect();
+    }
     let mut m = vec![T::from(0.0); n * n];
     crba_into(robot, q, &mut Dense(&mut m, n));
     m
 }
 
-/// `M(q)` on any [`Real`] scalar (row-major `n×n`), in plain arithmetic; only the length
-/// of `q` is checked.
+/// `M(q)` on any [`Real`] scalar (row-major `n×n`); only the length of `q` is checked.
 pub fn crba<T: Real>(robot: &Robot, q: &[T]) -> Result<Vec<T>> {
     crate::error::ensure_len("q", robot.dof(), q.len())?;
     Ok(crba_unchecked(robot, q))
@@ -196,14 +209,14 @@ pub fn inertia_matrix(robot: &Robot, q: &[f64]) -> Result<Mat<f64>> {
     robot.chain().check_joints("q", q)?;
     let n = robot.dof();
     let mut m = Mat::zeros(n, n);
-    crba_f64(robot, q, m.as_mut());
+    crba_f64(robot, q, &mut m.as_mut());
     Ok(m)
 }
 
 /// [`inertia_matrix`] written into `out` (`n×n`, any strides), allocating nothing once the
 /// thread's buffers are warm: Pinocchio's `crba(model, data, q)` into `data.M`, with both
 /// triangles filled. On an error `out` is left unchanged.
-pub fn inertia_matrix_into(robot: &Robot, q: &[f64], out: MatMut<'_, f64>) -> Result<()> {
+pub fn inertia_matrix_into(robot: &Robot, q: &[f64], mut out: MatMut<'_, f64>) -> Result<()> {
     robot.chain().check_joints("q", q)?;
     let n = robot.dof();
     if (out.nrows(), out.ncols()) != (n, n) {
@@ -213,7 +226,7 @@ pub fn inertia_matrix_into(robot: &Robot, q: &[f64], out: MatMut<'_, f64>) -> Re
             got: format!("{}×{}", out.nrows(), out.ncols()),
         });
     }
-    crba_f64(robot, q, out);
+    crba_f64(robot, q, &mut out);
     Ok(())
 }
 
@@ -222,4 +235,52 @@ pub fn velocity_terms(robot: &Robot, q: &[f64], dq: &[f64]) -> Result<Vec<f64>> 
     robot.chain().check_joints("q", q)?;
     robot.chain().check_joints("q̇", dq)?;
     Ok(rnea_unchecked(robot, q, Some(dq), None, [0.0; 3], None))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::chain::{Chain, DhLink};
+    use crate::dynamics::RigidBody;
+
+    /// On a CPU that runs the FMA clone, its `M` and the plain code's agree to round-off
+    /// (each product-sum is rounded once instead of twice), on a 7-link mixed chain.
+    #[test]
+    fn the_fused_clone_agrees_with_the_plain_code_to_round_off() {
+        #[cfg(target_arch = "x86_64")]
+        if fma_available() {
+            let links = (0..7)
+                .map(|i| {
+                    let x = i as f64;
+                    if i % 3 == 2 {
+                        DhLink::prismatic(0.7 - 0.3 * x, 0.2 + 0.05 * x, -0.1, 0.4 * x)
+                    } else {
+                        DhLink::revolute(1.1 * x - 2.0, 0.3 - 0.04 * x, 0.15 * x, -0.2)
+                    }
+                })
+                .collect();
+            let bodies = (0..7)
+                .map(|i| {
+                    let x = i as f64;
+                    RigidBody {
+                        mass: 1.0 + x,
+                        com: [0.1 * x, -0.05, 0.02 * x],
+                        inertia: [[0.3 + 0.01 * x, 0.01, -0.02], [0.01, 0.5, 0.03], [-0.02, 0.03, 0.4]],
+                    }
+                })
+                .collect();
+            let robot = Robot::new(Chain::new(links).unwrap(), bodies, [0.0, 0.0, -9.81]).unwrap();
+            let q = [0.3, -1.2, 0.25, 2.0, -0.7, 0.1, 1.4];
+            let n = 7;
+            let (mut plain, mut fused) = (vec![0.0; n * n], vec![0.0; n * n]);
+            let mut w = CrbaScratch::default();
+            crba_sweep::<f64, Rounded>(&robot, &q, &mut w, &mut Dense(&mut plain, n));
+            // SAFETY: `fma_available` holds.
+            unsafe { crba_fused(&robot, &q, &mut w, &mut Dense(&mut fused, n)) };
+            let scale = plain.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            let gap = plain.iter().zip(&fused).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+            assert!(gap <= 64.0 * f64::EPSILON * scale, "fused vs plain: {gap:e} (scale {scale})");
+            assert!(plain != fused, "the clone ran the plain arithmetic: no product-sum was fused");
+        }
+    }
 }
