@@ -12,7 +12,7 @@
 //! `θ_i = theta`. A planar nR arm is the special case `α_i = 0, d_i = 0, a_i = l_i`.
 
 use crate::error::{ensure_finite, OracleError, Result};
-use crate::scalar::Real;
+use crate::scalar::{sin_cos, Real};
 use serde::{Deserialize, Serialize};
 
 /// The kind of joint `i`, acting on axis `z_{i−1}`.
@@ -86,7 +86,7 @@ impl Chain {
         for (i, l) in links.iter().enumerate() {
             ensure_finite(&format!("DH row of link {}", i + 1), &[l.alpha, l.a, l.d, l.theta])?;
         }
-        let alpha_trig = links.iter().map(|l| (l.alpha.sin(), l.alpha.cos())).collect();
+        let alpha_trig = links.iter().map(|l| sin_cos(l.alpha)).collect();
         Ok(Chain { links, alpha_trig })
     }
 

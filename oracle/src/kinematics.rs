@@ -13,7 +13,7 @@
 
 use crate::chain::{Chain, DhLink};
 use crate::error::{ensure_finite, ensure_len, OracleError, Result};
-use crate::scalar::Real;
+use crate::scalar::{sin_cos, Real};
 use crate::vec3::{Mat3, Vec3};
 use faer::{Mat, MatMut};
 
@@ -48,14 +48,14 @@ impl<T: Real> Pose<T> {
 
 /// The DH transform `A_i(q_i) = Rot_z(θ) Trans_z(d) Trans_x(a) Rot_x(α)`.
 pub fn dh_transform<T: Real>(link: &DhLink, q: T) -> Pose<T> {
-    dh_transform_with(link, q, (link.alpha.sin(), link.alpha.cos()))
+    dh_transform_with(link, q, sin_cos(link.alpha))
 }
 
 /// [`dh_transform`] with `(sin α, cos α)` given (a chain caches them, `Chain::alpha_trig`).
 #[inline]
 fn dh_transform_with<T: Real>(link: &DhLink, q: T, (sin_alpha, cos_alpha): (f64, f64)) -> Pose<T> {
     let (theta, d) = link.theta_d(q);
-    let (st, ct) = theta.sin_cos();
+    let (st, ct) = sin_cos(theta);
     let (sa, ca) = (T::from(sin_alpha), T::from(cos_alpha));
     let a = T::from(link.a);
     let z = T::from(0.0);

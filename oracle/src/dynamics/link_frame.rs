@@ -12,7 +12,7 @@
 //! DH row (with `sin α`, `cos α` evaluated once) is a [`DhConstants`].
 
 use crate::chain::{Chain, DhLink, Joint};
-use crate::scalar::Real;
+use crate::scalar::{sin_cos, Real};
 use crate::vec3::{Mat3, Vec3};
 
 /// A DH row with `sin α`, `cos α` precomputed.
@@ -28,7 +28,7 @@ pub(crate) struct DhConstants {
 
 impl DhConstants {
     pub fn new(link: &DhLink) -> Self {
-        let (sin_alpha, cos_alpha) = link.alpha.sin_cos();
+        let (sin_alpha, cos_alpha) = sin_cos(link.alpha);
         DhConstants {
             joint: link.joint,
             a: link.a,
@@ -62,7 +62,7 @@ impl<T: Real> LinkFrame<T> {
             Joint::Revolute => (q + c.theta, T::from(c.d)),
             Joint::Prismatic => (T::from(c.theta), q + c.d),
         };
-        let (st, ct) = theta.sin_cos();
+        let (st, ct) = sin_cos(theta);
         let (sa, ca) = (c.sin_alpha, c.cos_alpha);
         let (sa_t, ca_t) = (T::from(sa), T::from(ca));
         LinkFrame {

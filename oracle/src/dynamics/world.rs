@@ -41,7 +41,7 @@
 use super::body::RigidBody;
 use super::link_frame::DhConstants;
 use crate::chain::Joint;
-use crate::scalar::Real;
+use crate::scalar::{sin_cos, Real};
 use crate::vec3::Vec3;
 use std::any::{Any, TypeId};
 use std::cell::RefCell;
@@ -316,7 +316,7 @@ pub(crate) fn joint_trig<T: Real>(c: &DhConstants, q: T) -> (T, T, T) {
         Joint::Revolute => (q + c.theta, T::from(c.d)),
         Joint::Prismatic => (T::from(c.theta), q + c.d),
     };
-    let (st, ct) = theta.sin_cos();
+    let (st, ct) = sin_cos(theta);
     (st, ct, d)
 }
 
