@@ -27,8 +27,8 @@ pub(crate) struct DhConstants {
 }
 
 impl DhConstants {
-    pub fn new(link: &DhLink) -> Self {
-        let (sin_alpha, cos_alpha) = sin_cos(link.alpha);
+    /// The row `link` with its `(sin α, cos α)`.
+    pub fn new(link: &DhLink, (sin_alpha, cos_alpha): (f64, f64)) -> Self {
         DhConstants {
             joint: link.joint,
             a: link.a,
@@ -40,9 +40,9 @@ impl DhConstants {
     }
 }
 
-/// The constants of every row of a chain.
+/// The constants of every row of a chain (`sin α`, `cos α` as the chain evaluated them).
 pub(crate) fn dh_constants(chain: &Chain) -> Vec<DhConstants> {
-    chain.links().iter().map(DhConstants::new).collect()
+    chain.links().iter().zip(chain.alpha_trig()).map(|(l, &t)| DhConstants::new(l, t)).collect()
 }
 
 /// One DH step in the coordinates of the link frame `i`.
@@ -89,7 +89,7 @@ mod tests {
             DhLink::prismatic(-1.1, 0.5, 0.25, 0.9),
         ] {
             let q = 0.37;
-            let frame = LinkFrame::new(&DhConstants::new(&link), q);
+            let frame = LinkFrame::new(&DhConstants::new(&link, sin_cos(link.alpha)), q);
             let pose = dh_transform(&link, q);
             assert_eq!(frame.rot.value(), pose.rot);
             let r = pose.rot.tr_mul(pose.pos);
