@@ -51,6 +51,17 @@ pub struct GradeArgs {
     /// that exceeds 1.
     #[arg(long)]
     budget: Option<f64>,
+    /// Run the child in the sandbox (as `grade-class` does): it reads the system and the
+    /// current folder, writes only its own scratch folder, has no network, and runs under
+    /// limits; see `midterm sandbox check`.
+    #[arg(long, requires = "cmd")]
+    sandbox: bool,
+    /// The sandbox as `grade-class` probed it (internal).
+    #[arg(long, hide = true, requires = "cmd", conflicts_with = "sandbox")]
+    sandbox_config: Option<PathBuf>,
+    /// The job whose unprivileged user runs the child (internal).
+    #[arg(long, hide = true, default_value_t = 0)]
+    sandbox_slot: u32,
 }
 
 pub(crate) fn seconds(option: &str, value: f64) -> Result<Duration, String> {
@@ -78,6 +89,17 @@ fn writable_dir(dir: &Path) -> Result<(), String> {
     std::fs::write(&probe, b"").map_err(|e| format!("cannot write into {}: {e}", dir.display()))?;
     let _ = std::fs::remove_file(probe);
     Ok(())
+}
+
+/// The child started by the sandbox's launcher: its program `sh -c COMMAND` reads and
+/// executes the system and the current folder (the hand-in), and writes only its own
+/// folder, which becomes its user's.
+fn sandboxed(child: properties::process::client::ProcessSubmission, config: crate::sandbox::SandboxConfig, slot: u32) -> Result<properties::process::client::ProcessSubmission, String> {
+    let handin = std::env::current_dir().map_err(|e| format!("cannot read the current folder: {e}"))?;
+    sandbox::scratch_dir(child.workdir(), config.user(slot)).map_err(|e| format!("cannot prepare {}: {e}", child.workdir().display()))?;
+    let launcher = crate::sandbox::launcher(false)?;
+    let spawn = move |command: &str, workdir: &Path| launcher.command(&config.program_policy(slot, command, &handin, workdir));
+    Ok(child.with_spawner(std::sync::Arc::new(spawn)))
 }
 
 pub fn grade(args: GradeArgs) -> Result<String, String> {
@@ -114,12 +136,21 @@ pub fn grade(args: GradeArgs) -> Result<String, String> {
             // Every process below the harness is the child's: orphans come back to be killed.
             #[cfg(unix)]
             properties::process::reaper::adopt_orphans();
-            let child = std::sync::Arc::new(properties::process::client::ProcessSubmission::new(cmd, timeout)?);
+            let mut child = properties::process::client::ProcessSubmission::new(cmd, timeout)?;
+            let config = match (&args.sandbox_config, args.sandbox) {
+                (Some(file), _) => Some(crate::sandbox::SandboxConfig::read(file)?),
+                (None, true) => crate::sandbox::SandboxConfig::probe(&crate::sandbox::SandboxArgs::default(), (budget * 48.0) as u64)?,
+                (None, false) => None,
+            };
+            if let Some(config) = config {
+                child = sandboxed(child, config, args.sandbox_slot)?;
+            }
+            let child = std::sync::Arc::new(child);
             // A child that cannot answer at all is not graded: every check errors at once.
             match child.probe() {
                 Err(_) if settings.stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::SeqCst)) => {}
                 Err(why) => {
-                    let _ = writeln!(std::io::stderr(), "{why}\nEvery check is reported as errored.");
+                    let _ = writeln!(std::io::stderr(), "{}\nEvery check is reported as errored.", properties::printable::printable(&why));
                 }
                 Ok(()) => {}
             }
@@ -165,7 +196,9 @@ pub fn grade(args: GradeArgs) -> Result<String, String> {
     }
     if let Some(path) = &args.results {
         let json = serde_json::to_string_pretty(&report.to_gradescope()).expect("report serialises");
-        std::fs::write(path, json).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        // Whole or not at all: a reader never sees half a file.
+        let tmp = path.with_extension(format!("tmp-{}", std::process::id()));
+        std::fs::write(&tmp, json).and_then(|()| std::fs::rename(&tmp, path)).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
     let run_as = match &process {
         Some(child) if Some(child.command()) != args.cmd.as_deref() => format!("run as `{}` (relative paths made absolute)\n", child.command()),

@@ -17,6 +17,7 @@ mod class;
 mod exam;
 mod grade;
 mod platform;
+mod sandbox;
 mod serve;
 
 use exam::Exercise;
@@ -67,6 +68,9 @@ enum Command {
     Eval,
     /// Grade an answer file of formulas (Exercises 2 and 4) against the oracle.
     Answers(answers::AnswersArgs),
+    /// The sandbox hand-ins run in: `midterm sandbox check` prints what this machine provides.
+    #[command(subcommand)]
+    Sandbox(sandbox::SandboxCommand),
 }
 
 fn run(cli: Cli) -> Result<String, String> {
@@ -79,6 +83,7 @@ fn run(cli: Cli) -> Result<String, String> {
         Some(Command::Grade(args)) => grade::grade(args),
         Some(Command::GradeClass(args)) => class::grade_class(args),
         Some(Command::Autograder(args)) => platform::command(args),
+        Some(Command::Sandbox(command)) => sandbox::command(command),
         Some(Command::Exam { exercise, fixture, json, variant, svg }) => exam::command(exercise, fixture, json, variant, svg),
     }
 }
@@ -95,6 +100,19 @@ fn eval() -> Result<String, String> {
 /// included (a full disk), is one line on stderr and exit code 2; a closed pipe (`| head`)
 /// exits quietly with 141, the status of a process killed by SIGPIPE.
 fn main() -> ExitCode {
+    // The sandbox's launcher runs before anything else (no thread, no set-up): it applies
+    // the hand-in's policy to this process and executes the hand-in.
+    let mut words = std::env::args_os().skip(1);
+    if words.next().is_some_and(|w| w == "sandbox") {
+        let probe = match words.next() {
+            Some(w) if w == "exec" => Some(false),
+            Some(w) if w == "probe" => Some(true),
+            _ => None,
+        };
+        if let Some(probe) = probe.filter(|_| words.next().is_none()) {
+            return ExitCode::from(::sandbox::exec_main(probe) as u8);
+        }
+    }
     match run(Cli::parse()) {
         Ok(out) => {
             use std::io::Write;
@@ -103,7 +121,8 @@ fn main() -> ExitCode {
                 return ExitCode::SUCCESS;
             }
             let mut stdout = std::io::stdout().lock();
-            let written = writeln!(stdout, "{out}").and_then(|()| stdout.flush());
+            // A report quotes what a child wrote: no control character of it reaches a terminal.
+            let written = writeln!(stdout, "{}", properties::printable::printable(&out)).and_then(|()| stdout.flush());
             // An interrupted grading, its report written, ends by its signal.
             #[cfg(unix)]
             if let Some(signal) = properties::process::interrupt::received() {
@@ -119,7 +138,7 @@ fn main() -> ExitCode {
             }
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", properties::printable::printable(&e));
             ExitCode::from(2)
         }
     }

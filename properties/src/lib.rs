@@ -69,6 +69,7 @@ pub mod contract;
 pub mod error;
 pub mod grade;
 pub mod outcome;
+pub mod printable;
 pub mod process;
 pub mod strategies;
 pub mod submissions;

@@ -66,20 +66,28 @@ fn message_kind(message: &str) -> String {
     kind.chars().take(160).collect()
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
+/// A CSV cell for text a hand-in chose (its id, its language): quoted where needed, and
+/// a cell that a spreadsheet would read as a formula (starting with `=`, `+`, `-`, `@`, a
+/// tab or a carriage return: OWASP's rule) prefixed with `'`, so it is shown as text.
+pub fn csv_field(s: &str) -> String {
+    let s = if s.starts_with(['=', '+', '-', '@', '\t', '\r']) { format!("'{s}") } else { s.to_string() };
+    if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {
-        s.to_string()
+        s
     }
 }
 
 /// Writes `grades.csv`, `summary.json` and the pages (`summary.html`, each student's
 /// `feedback.html`, [`super::html`]) into `out`.
-pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), String> {
+///
+/// Each entry is a student's record with the results it was graded with (none for an
+/// entry that could not be graded: it has no check results, only its outcome).
+pub fn write(out: &Path, graded: &[(Record, Option<Value>)], wall_seconds: f64) -> Result<(), String> {
     let mut checks: Vec<&'static str> = properties::grade::registry().iter().map(|c| c.name).collect();
-    let students: Vec<(&Record, BTreeMap<String, (String, f64, String)>)> =
-        records.iter().map(|r| read_results(&out.join(&r.id).join("results.json")).map(|v| (r, tests_of(&v)))).collect::<Result<_, _>>()?;
+    let records: Vec<Record> = graded.iter().map(|(r, _)| r.clone()).collect();
+    let records = &records[..];
+    let students: Vec<(&Record, BTreeMap<String, (String, f64, String)>)> = graded.iter().map(|(r, v)| (r, v.as_ref().map(tests_of).unwrap_or_default())).collect();
     // Answer files (`properties::answers`) in the class: their deliverables' columns after the checks.
     let answers = properties::answers::deliverable_names();
     if students.iter().any(|(_, t)| answers.iter().any(|a| t.contains_key(*a))) {
@@ -91,7 +99,7 @@ pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), St
         let points: Vec<String> = checks.iter().map(|c| tests.get(*c).map_or(String::new(), |t| format!("{}", t.1))).collect();
         csv.push_str(&format!("{},{},{},{},{},{}\n", csv_field(&r.id), csv_field(&r.language), csv_field(&r.outcome), r.score, r.max_score, points.join(",")));
     }
-    std::fs::write(out.join("grades.csv"), csv).map_err(|e| format!("cannot write grades.csv: {e}"))?;
+    super::write_atomically(&out.join("grades.csv"), &csv)?;
 
     let n = students.len().max(1) as f64;
     let per_check: Vec<Value> = checks
@@ -154,7 +162,7 @@ pub fn write(out: &Path, records: &[Record], wall_seconds: f64) -> Result<(), St
         "failure_reasons": reasons,
         "records": records,
     });
-    std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&summary).expect("JSON serialises")).map_err(|e| format!("cannot write summary.json: {e}"))?;
+    super::write_atomically(&out.join("summary.json"), &serde_json::to_string_pretty(&summary).expect("JSON serialises"))?;
     super::html::write(out)
 }
 
@@ -166,7 +174,7 @@ pub fn table(records: &[Record], wall_seconds: f64, jobs: usize) -> String {
     for r in records {
         let build = r.build_seconds.map_or("-".to_string(), |b| format!("{b:.1} s"));
         let score = format!("{:.1} / {:.1}", r.score, r.max_score);
-        s.push_str(&format!("{:<id$}  {:<language$}  {:<outcome$}  {score:>13}  {build:>8}  {:>6.1} s\n", r.id, r.language, r.outcome, r.grade_seconds));
+        s.push_str(&format!("{:<id$}  {:<language$}  {:<outcome$}  {score:>13}  {build:>8}  {:>6.1} s\n", super::printable(&r.id), super::printable(&r.language), r.outcome, r.grade_seconds));
     }
     s.push_str(&format!("{} hand-ins graded in {wall_seconds:.1} s of wall time with {jobs} jobs\n", records.len()));
     s
@@ -175,6 +183,16 @@ pub fn table(records: &[Record], wall_seconds: f64, jobs: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cells_a_spreadsheet_would_compute_are_text() {
+        assert_eq!(csv_field("=HYPERLINK(\"http://x\")"), "\"'=HYPERLINK(\"\"http://x\"\")\"");
+        for formula in ["+1", "-1+2", "@SUM(A1)", "\tx", "\rx"] {
+            assert!(csv_field(formula).trim_start_matches('"').starts_with('\''), "{formula:?}");
+        }
+        assert_eq!(csv_field("alice"), "alice");
+        assert_eq!(csv_field("a,b"), "\"a,b\"");
+    }
 
     #[test]
     fn messages_that_differ_only_in_numbers_are_one_kind() {

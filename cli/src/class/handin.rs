@@ -13,6 +13,7 @@
 //! The student id is the manifest's `student_id`, else the entry's name (a `.py` file
 //! without its extension).
 
+use super::student_id::StudentId;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -37,9 +38,10 @@ pub struct Manifest {
 pub enum Kind {
     /// A Rust crate, served over the protocol by a generated runner that links it.
     Rust { package: String, library: String, submission: String, contracts: Vec<String> },
-    /// A program speaking the protocol: its command line and its language.
+    /// A program speaking the protocol: its command line (relative paths mean the hand-in's
+    /// folder) and its language.
     Program { command: String, language: String },
-    /// An answer file of formulas (Exercises 2 and 4).
+    /// An answer file of formulas (Exercises 2 and 4), by its path in the hand-in's folder.
     Answers { file: PathBuf },
 }
 
@@ -48,9 +50,10 @@ pub enum Kind {
 pub struct Handin {
     /// The student id: the seed comes from it, and the output folder is named after it.
     pub id: String,
-    /// The entry of the class folder (a file or a folder).
+    /// The entry of the class folder (a file or a folder): what is staged.
     pub entry: PathBuf,
-    /// The folder commands run in.
+    /// The hand-in's folder: the entry, or the folder of a single-file entry (the staged
+    /// copy is what is graded).
     pub folder: PathBuf,
     pub kind: Kind,
 }
@@ -58,26 +61,78 @@ pub struct Handin {
 /// The contracts, in the order of `Selection`'s markers.
 pub const CONTRACTS: [&str; 4] = ["Redundancy", "Dynamics", "Ex2Model", "EnergyDecrease"];
 
-/// Every hand-in of `dir`, sorted by id; an entry that is none of the kinds is an error
-/// naming it (a class must not lose a student silently).
-pub fn discover(dir: &Path) -> Result<Vec<Handin>, String> {
+/// An entry of the class folder that cannot be graded: its name (as shown, never used as a
+/// path) and why. It is that student's outcome ([`super::INVALID`]); the class goes on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Invalid {
+    /// The entry's name, or its id where the id is the trouble.
+    pub name: String,
+    /// Why it cannot be graded.
+    pub why: String,
+}
+
+impl Invalid {
+    /// Its row of the gradebook: 0 of `max`.
+    pub fn record(&self, max: f64) -> super::Record {
+        super::Record {
+            id: super::printable(&self.name).into_owned(),
+            language: "-".into(),
+            outcome: super::INVALID.into(),
+            score: 0.0,
+            max_score: max,
+            seed: 0,
+            build_seconds: None,
+            grade_seconds: 0.0,
+            key: String::new(),
+            sandbox: Vec::new(),
+            notes: vec![self.why.clone()],
+        }
+    }
+}
+
+/// Every hand-in of `dir`, sorted by id, and the entries that cannot be graded, each with
+/// its reason: an entry of no known kind, an id that is not an id ([`StudentId`]), or an
+/// id that several entries claim (all of them are refused, and named). Only a class folder
+/// that cannot be read at all is an error.
+pub fn discover(dir: &Path) -> Result<(Vec<Handin>, Vec<Invalid>), String> {
     let entries = std::fs::read_dir(dir).map_err(|e| format!("cannot read the class folder {}: {e}", dir.display()))?;
     let mut handins = Vec::new();
+    let mut invalid = Vec::new();
     for entry in entries {
         let path = entry.map_err(|e| format!("cannot read the class folder {}: {e}", dir.display()))?.path();
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         if name.starts_with('.') {
             continue;
         }
-        handins.push(read(&path)?);
-    }
-    handins.sort_by(|a, b| a.id.cmp(&b.id));
-    for pair in handins.windows(2) {
-        if pair[0].id == pair[1].id {
-            return Err(format!("two hand-ins have the student id {:?}: {} and {}", pair[0].id, pair[0].entry.display(), pair[1].entry.display()));
+        match read(&path) {
+            Ok(handin) => handins.push(handin),
+            Err(why) => invalid.push(Invalid { name, why }),
         }
     }
-    Ok(handins)
+    // One student, one hand-in: ids equal up to case and normal form are one student's.
+    let mut by_student: std::collections::BTreeMap<String, Vec<Handin>> = std::collections::BTreeMap::new();
+    for handin in handins {
+        let key = StudentId::parse(&handin.id).map(|id| id.fold()).unwrap_or_default();
+        by_student.entry(key).or_default().push(handin);
+    }
+    let mut graded = Vec::new();
+    for (_, mut claims) in by_student {
+        if claims.len() == 1 {
+            graded.push(claims.remove(0));
+            continue;
+        }
+        let names: Vec<String> = claims.iter().map(|h| h.entry.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()).collect();
+        for (handin, name) in claims.iter().zip(&names) {
+            let others: Vec<&String> = names.iter().filter(|n| *n != name).collect();
+            invalid.push(Invalid {
+                name: name.clone(),
+                why: format!("the student id {:?} is also claimed by {}: none of them is graded until each has its own id", handin.id, others.iter().map(|n| format!("{n:?}")).collect::<Vec<_>>().join(", ")),
+            });
+        }
+    }
+    graded.sort_by(|a, b| a.id.cmp(&b.id));
+    invalid.sort_by(|a, b| a.name.cmp(&b.name));
+    Ok((graded, invalid))
 }
 
 fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, String> {
@@ -85,36 +140,45 @@ fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, String> {
     toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))
 }
 
+/// `text` as a checked id (NFC), or why the entry at `path` has none.
+fn checked_id(text: &str, path: &Path) -> Result<String, String> {
+    StudentId::parse(text).map(|id| id.as_str().to_string()).map_err(|why| format!("{}: {why}", super::printable(&path.display().to_string())))
+}
+
 /// The hand-in at `path`.
 pub fn read(path: &Path) -> Result<Handin, String> {
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
     let abs = std::path::absolute(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    if abs.is_file() {
+    let meta = std::fs::symlink_metadata(&abs).map_err(|e| format!("{}: {e}", path.display()))?;
+    if meta.file_type().is_symlink() {
+        return Err(format!("{}: a symbolic link, not a hand-in (a hand-in is a file or a folder of the class folder itself)", path.display()));
+    }
+    if !meta.is_file() && !meta.is_dir() {
+        return Err(format!("{}: neither a file nor a folder (a FIFO, a socket or a device)", path.display()));
+    }
+    if meta.is_file() {
         if let Some(stem) = name.strip_suffix(".toml") {
             let folder = abs.parent().unwrap_or(Path::new("/")).to_path_buf();
-            return Ok(Handin { id: stem.to_string(), entry: abs.clone(), folder, kind: Kind::Answers { file: abs } });
+            return Ok(Handin { id: checked_id(stem, path)?, entry: abs.clone(), folder, kind: Kind::Answers { file: PathBuf::from(&name) } });
         }
         let Some(stem) = name.strip_suffix(".py") else {
             return Err(format!("{}: a hand-in is a folder (a crate, a program with submission.toml, a folder with main.py or answers.toml), a .py file or a .toml answer file", path.display()));
         };
         let folder = abs.parent().unwrap_or(Path::new("/")).to_path_buf();
-        let command = format!("python3 {}", shell_quote(&abs));
-        return Ok(Handin { id: stem.to_string(), entry: abs, folder, kind: Kind::Program { command, language: "python".into() } });
+        let command = format!("python3 {}", shell_quote(Path::new(&name)));
+        return Ok(Handin { id: checked_id(stem, path)?, entry: abs, folder, kind: Kind::Program { command, language: "python".into() } });
     }
     let manifest_path = abs.join("submission.toml");
     let manifest: Manifest = if manifest_path.is_file() { read_toml(&manifest_path)? } else { Manifest::default() };
-    let id = manifest.student_id.clone().unwrap_or(name);
-    if id.trim().is_empty() {
-        return Err(format!("{}: the student id is empty", path.display()));
-    }
+    let id = checked_id(&manifest.student_id.clone().unwrap_or(name), path)?;
     let kind = if let Some(command) = manifest.command.clone() {
         Kind::Program { command, language: manifest.language.clone().unwrap_or_else(|| "program".into()) }
     } else if abs.join("Cargo.toml").is_file() {
         rust_kind(&abs, &manifest)?
     } else if abs.join("main.py").is_file() {
-        Kind::Program { command: format!("python3 {}", shell_quote(&abs.join("main.py"))), language: "python".into() }
+        Kind::Program { command: "python3 main.py".into(), language: "python".into() }
     } else if abs.join("answers.toml").is_file() {
-        Kind::Answers { file: abs.join("answers.toml") }
+        Kind::Answers { file: PathBuf::from("answers.toml") }
     } else {
         return Err(format!("{}: not a hand-in (no submission.toml with a command, no Cargo.toml, no main.py, no answers.toml)", path.display()));
     };
@@ -189,45 +253,6 @@ pub fn parse_grade_call(text: &str) -> Option<(String, Vec<String>)> {
 /// `path` quoted for `sh -c`.
 pub fn shell_quote(path: &Path) -> String {
     format!("'{}'", path.display().to_string().replace('\'', r"'\''"))
-}
-
-/// A key of the hand-in's files (names and contents, sorted; `target/` and `.git/` left
-/// out): 64-bit FNV-1a, in hexadecimal. A re-run skips a hand-in whose key, harness
-/// version and seed are unchanged.
-pub fn content_key(entry: &Path) -> Result<String, String> {
-    let mut files = Vec::new();
-    collect(entry, entry, &mut files)?;
-    files.sort();
-    let mut hash = 0xcbf2_9ce4_8422_2325_u64;
-    let mut eat = |bytes: &[u8]| {
-        for b in bytes {
-            hash = (hash ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
-        }
-    };
-    for (name, path) in files {
-        eat(name.as_bytes());
-        eat(&[0]);
-        eat(&std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?);
-        eat(&[0]);
-    }
-    Ok(format!("{hash:016x}"))
-}
-
-fn collect(root: &Path, path: &Path, files: &mut Vec<(String, PathBuf)>) -> Result<(), String> {
-    if path.is_file() {
-        let name = path.strip_prefix(root).unwrap_or(path).display().to_string();
-        files.push((name, path.to_path_buf()));
-        return Ok(());
-    }
-    for entry in std::fs::read_dir(path).map_err(|e| format!("cannot read {}: {e}", path.display()))? {
-        let p = entry.map_err(|e| format!("cannot read {}: {e}", path.display()))?.path();
-        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
-        if name == "target" || name == ".git" || name == "__pycache__" {
-            continue;
-        }
-        collect(root, &p, files)?;
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -25,7 +25,12 @@ pub fn write(out: &Path) -> Result<(), String> {
             records.push(record.clone());
             continue;
         };
-        let dir = out.join(id);
+        let dir = super::student_dir(out, id);
+        // An entry that could not be graded has no folder, and no page.
+        if !dir.is_dir() {
+            records.push(record.clone());
+            continue;
+        }
         let record = with_outcome_on_disk(record, read_json(&dir.join("record.json")).ok());
         let results = read_json(&dir.join("results.json"));
         let figure = |check: &str| is_folder_name(check).then(|| std::fs::read_to_string(dir.join("figures").join(format!("{check}.svg"))).ok()).flatten();
@@ -165,7 +170,7 @@ fn page(title: &str, body: &str) -> String {
 fn feedback_page(record: &Value, results: &Result<Value, String>, figure: impl Fn(&str) -> Option<String>) -> String {
     let id = str_of(record, "id");
     let mut body = String::new();
-    let _ = writeln!(body, "<p class=\"muted\"><a href=\"../summary.html\">Class summary</a></p>\n<h1>Feedback: {}</h1>", escape(id));
+    let _ = writeln!(body, "<p class=\"muted\"><a href=\"../../summary.html\">Class summary</a></p>\n<h1>Feedback: {}</h1>", escape(id));
     let results = match results {
         Ok(results) => results,
         Err(why) => {
@@ -188,6 +193,13 @@ fn feedback_page(record: &Value, results: &Result<Value, String>, figure: impl F
     let (language, outcome) = (str_of(record, "language"), str_of(record, "outcome"));
     if !language.is_empty() || !outcome.is_empty() {
         let _ = writeln!(body, "<p class=\"muted\">Language: {} · outcome: {}</p>", escape(language), escape(outcome));
+    }
+    let layers: Vec<&str> = record["sandbox"].as_array().into_iter().flatten().filter_map(Value::as_str).collect();
+    if !layers.is_empty() {
+        let _ = writeln!(body, "<p class=\"muted\">Sandbox: {}</p>", escape(&layers.join(", ")));
+    }
+    for note in record["notes"].as_array().into_iter().flatten().filter_map(Value::as_str) {
+        let _ = writeln!(body, "<p class=\"muted\">Note: {}</p>", escape(note));
     }
     if results["extra_data"]["complete"] == false {
         let why = str_of(results, "output").lines().next().unwrap_or_default();
@@ -393,6 +405,7 @@ fn summary_page(summary: &Value, records: &[Value]) -> String {
         m = points(max),
     );
     let reasons_link = if reasons.is_empty() { "" } else { " · <a href=\"#reasons\">failure reasons</a>" };
+    let _ = writeln!(body, "<p class=\"note\">{}</p>", escape(&sandbox_line(records)));
     let _ = writeln!(body, "<p class=\"muted\"><a href=\"#distribution\">score distribution</a> · <a href=\"#pass-rates\">pass rate per check</a> · <a href=\"#students\">students</a>{reasons_link}</p>");
     body.push_str("<h2 id=\"distribution\">Score distribution</h2>\n<p class=\"note\">Students per tenth of the maximum score.</p>\n");
     body.push_str(&histogram(summary["distribution"].as_array().map_or(&[], Vec::as_slice)));
@@ -407,10 +420,12 @@ fn summary_page(summary: &Value, records: &[Value]) -> String {
     for record in records {
         let id = str_of(record, "id");
         let (score, max) = (record["score"].as_f64().unwrap_or(0.0), record["max_score"].as_f64().unwrap_or(0.0));
-        let student = if is_folder_name(id) { format!("<a href=\"{}/feedback.html\">{}</a>", url_segment(id), escape(id)) } else { escape(id) };
+        let graded = record["key"].as_str().is_some_and(|k| !k.is_empty());
+        let student = if graded && is_folder_name(id) { format!("<a href=\"students/{}/feedback.html\">{}</a>", url_segment(id), escape(id)) } else { escape(id) };
+        let why = if graded { String::new() } else { record["notes"].as_array().into_iter().flatten().filter_map(Value::as_str).map(|n| format!("<br><span class=\"muted\">{}</span>", escape(n))).collect() };
         let _ = writeln!(
             body,
-            "<tr><td>{student}</td><td>{}</td><td>{}{}</td><td class=\"num\">{} / {}</td><td class=\"num\">{}</td></tr>",
+            "<tr><td>{student}</td><td>{}</td><td>{}{}{why}</td><td class=\"num\">{} / {}</td><td class=\"num\">{}</td></tr>",
             escape(str_of(record, "language")),
             escape(str_of(record, "outcome")),
             if record["cached"] == true { " <span class=\"muted\">(cached)</span>" } else { "" },
@@ -442,6 +457,25 @@ fn summary_page(summary: &Value, records: &[Value]) -> String {
 }
 
 /// The score histogram: one bar per bin of `summary.json`'s `distribution`.
+/// Which sandbox layers the hand-ins' processes ran in, as the records say.
+fn sandbox_line(records: &[Value]) -> String {
+    let mut seen: Vec<String> = Vec::new();
+    for record in records {
+        let layers: Vec<&str> = record["sandbox"].as_array().into_iter().flatten().filter_map(Value::as_str).collect();
+        if !layers.is_empty() {
+            let line = layers.join(", ");
+            if !seen.contains(&line) {
+                seen.push(line);
+            }
+        }
+    }
+    match &seen[..] {
+        [] => "Sandbox: none (every hand-in was an answer file, or --no-sandbox).".into(),
+        [one] => format!("Sandbox layers of every hand-in that ran code: {one}."),
+        many => format!("Sandbox layers (they differ between hand-ins): {}.", many.join(" | ")),
+    }
+}
+
 fn histogram(bins: &[Value]) -> String {
     let (width, height, left, right, top, bottom) = (640.0, 260.0, 44.0, 12.0, 16.0, 44.0);
     let most = bins.iter().filter_map(|b| b["students"].as_u64()).max().unwrap_or(0).max(1);

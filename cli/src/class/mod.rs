@@ -1,9 +1,11 @@
 //! `midterm grade-class DIR --out OUT`: every hand-in of a folder graded in its own
 //! process, in parallel, into one folder of results and a gradebook.
 //!
-//! Each hand-in ([`handin`]) is graded by `midterm grade --cmd …` run as a child process,
-//! with the seed of its student id (`--seed-from`), its own wall-clock budget, and its
-//! report, `results.json` and figures written into `OUT/<id>/`. A Rust hand-in is first
+//! Each hand-in ([`handin`]) is staged ([`stage`]: a bounded copy, never the class folder
+//! itself) and graded by `midterm grade --cmd …` run as a child process, with the seed of
+//! its student id (`--seed-from`, [`student_id`]), its own wall-clock budget, its program
+//! in the sandbox ([`crate::sandbox`]), and its report, `results.json` and figures written
+//! by the grader into `OUT/students/<id>/`, where no hand-in can reach. A Rust hand-in is first
 //! built into a runner that serves it over the protocol ([`rust`]); one that does not
 //! compile gets 0, with the compiler's first errors as the message of every check. A
 //! re-run skips a hand-in whose files, harness version and seed are unchanged (its
@@ -15,7 +17,12 @@ pub mod gradebook;
 pub mod handin;
 pub mod html;
 pub mod rust;
+pub mod stage;
+pub mod student_id;
 
+pub use properties::printable::printable;
+
+use crate::sandbox::{SandboxArgs, SandboxConfig};
 use clap::Args;
 use handin::{Handin, Kind};
 use properties::config::Seed;
@@ -63,6 +70,8 @@ pub struct GradingOptions {
     /// The cargo profile of the runners.
     #[arg(long, default_value = "release")]
     pub cargo_profile: String,
+    #[command(flatten)]
+    pub sandbox: SandboxArgs,
 }
 
 /// What happened to one hand-in, as `OUT/<id>/record.json` keeps it.
@@ -84,7 +93,17 @@ pub struct Record {
     /// The hand-in's files, the harness version and the seed: a re-run with the same key
     /// reuses the results.
     pub key: String,
+    /// The layers of the sandbox its processes ran in (empty: none, `--no-sandbox`).
+    #[serde(default)]
+    pub sandbox: Vec<String>,
+    /// What was left out of the hand-in (links, special files, files over the caps), or
+    /// why it could not be graded.
+    #[serde(default)]
+    pub notes: Vec<String>,
 }
+
+/// The outcome of an entry that is not a hand-in that can be graded (its id, its kind).
+pub const INVALID: &str = "invalid hand-in";
 
 /// The harness version a result depends on.
 const HARNESS_VERSION: &str = env!("CARGO_PKG_VERSION");
@@ -96,14 +115,22 @@ pub(crate) fn harness_root() -> PathBuf {
 }
 
 fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
-    let tmp = path.with_extension("tmp");
+    let tmp = path.with_extension(format!("tmp-{}", std::process::id()));
     std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path)).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
-/// The record of a previous run with this key, if its results are there.
-fn cached(dir: &Path, key: &str) -> Option<Record> {
+/// The record of a previous run with this key, and its results, if both are there and
+/// readable (a damaged one is graded again).
+fn cached(dir: &Path, key: &str) -> Option<(Record, serde_json::Value)> {
     let record: Record = serde_json::from_str(&std::fs::read_to_string(dir.join("record.json")).ok()?).ok()?;
-    (record.key == key && dir.join("results.json").is_file()).then_some(record)
+    let results = gradebook::read_results(&dir.join("results.json")).ok()?;
+    (record.key == key).then_some((record, results))
+}
+
+/// Where a student's results live: `OUT/students/<id>/` (a name the grader makes from a
+/// checked id, apart from the class's own outputs).
+pub fn student_dir(out: &Path, id: &str) -> PathBuf {
+    out.join("students").join(id)
 }
 
 /// Grades hand-ins, each into its own folder.
@@ -114,12 +141,27 @@ pub struct Grader {
     /// Builds run one at a time: they share the target folder, and each build's time is
     /// then its own.
     building: Mutex<()>,
+    /// The sandbox of every hand-in (`None`: `--no-sandbox`), and where its configuration
+    /// is written for the `midterm grade` children.
+    sandbox: Option<(SandboxConfig, PathBuf)>,
+    /// The staging area: one folder per job, each holding the staged copy of the hand-in
+    /// that job grades (removed with the grader).
+    area: PathBuf,
 }
+
+impl Drop for Grader {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.area);
+    }
+}
+
+/// A hand-in's graded results, before they are written.
+type Graded = (&'static str, serde_json::Value);
 
 impl Grader {
     /// A grader whose Rust runners are written under `build` (and built into
     /// `options.target_dir`, else `build/target`); every path is made absolute, since each
-    /// grading runs in its hand-in's folder.
+    /// grading runs in its hand-in's folder. The sandbox is probed here, once.
     pub fn new(mut options: GradingOptions, build: &Path) -> Result<Self, String> {
         // Before any grading: a NaN or negative duration is the user's slip, said at once.
         crate::grade::seconds("--timeout", options.timeout)?;
@@ -137,27 +179,59 @@ impl Grader {
             Some(t) => absolute(t)?,
             None => build.join("target"),
         };
+        std::fs::create_dir_all(&build).map_err(|e| format!("cannot create {}: {e}", build.display()))?;
+        // CPU per process: the hand-in's budget, and a little for the start.
+        let cpu = options.handin_budget.ceil() as u64 + 30;
+        let sandbox = match SandboxConfig::probe(&options.sandbox, cpu)? {
+            Some(config) => {
+                let file = build.join("sandbox.json");
+                config.write(&file)?;
+                Some((config, file))
+            }
+            None => None,
+        };
+        static NEXT: AtomicUsize = AtomicUsize::new(0);
+        let area = std::env::temp_dir().join(format!("midterm-stage-{}-{}", std::process::id(), NEXT.fetch_add(1, Ordering::SeqCst)));
+        let _ = std::fs::remove_dir_all(&area);
+        std::fs::create_dir_all(&area).map_err(|e| format!("cannot create {}: {e}", area.display()))?;
+        // Each job's folder is its user's alone; the area lists nothing to them.
+        set_mode(&area, 0o711)?;
         let toolchain = rust::Toolchain { harness: harness_root(), runners: build.join("runners"), target, profile: options.cargo_profile.clone() };
-        Ok(Grader { options, points, toolchain, building: Mutex::new(()) })
+        Ok(Grader { options, points, toolchain, building: Mutex::new(()), sandbox, area })
+    }
+
+    /// The layers of the sandbox, as records list them.
+    pub fn layers(&self) -> Vec<String> {
+        self.sandbox.as_ref().map(|(c, _)| c.layer_names()).unwrap_or_default()
     }
 
     /// Grades `handin` into `dir` (`results.json`, `report.txt`, `figures/`, `record.json`),
-    /// or reuses the results there if its key is unchanged and not `force`.
-    pub fn grade(&self, handin: &Handin, dir: &Path, force: bool) -> Result<Record, String> {
-        std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    /// or reuses the results there if its key is unchanged and not `force`. `slot` is the
+    /// job grading it (its staging folder and, as root, its user).
+    pub fn grade(&self, handin: &Handin, dir: &Path, force: bool, slot: usize) -> Result<(Record, serde_json::Value), String> {
+        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        if sandbox::is_root() {
+            set_mode(dir, 0o700)?;
+        }
         let seed = Seed::from_id(&handin.id)?;
-        let key = format!("{}-{HARNESS_VERSION}-{}", handin::content_key(&handin.entry)?, seed.value);
+        let job = self.area.join(format!("job-{slot}"));
+        let _ = std::fs::remove_dir_all(&job);
+        let user = self.sandbox.as_ref().and_then(|(c, _)| c.user(slot as u32));
+        sandbox::scratch_dir(&job, user).map_err(|e| format!("cannot create {}: {e}", job.display()))?;
+        let staged = stage::stage(&handin.entry, &job.join("handin"))?;
+        let key = format!("{}-{HARNESS_VERSION}-{}", staged.key, seed.value);
         if !force {
-            if let Some(record) = cached(&dir, &key) {
-                return Ok(Record { outcome: "cached".into(), ..record });
+            if let Some((record, results)) = cached(dir, &key) {
+                return Ok((Record { outcome: "cached".into(), ..record }, results));
             }
         }
+        let root = &staged.root;
         let (language, built) = match &handin.kind {
             Kind::Program { command, language } => (language.clone(), Ok((command.clone(), None))),
             Kind::Answers { .. } => ("answers".to_string(), Ok((String::new(), None))),
             Kind::Rust { package, library, submission, contracts } => {
                 let _one_at_a_time = self.building.lock().unwrap_or_else(|p| p.into_inner());
-                let built = self.toolchain.build(&handin.id, &handin.folder, package, library, submission, contracts);
+                let built = self.toolchain.build(&handin.id, root, package, library, submission, contracts);
                 ("rust".to_string(), built.map(|b| (b.command, Some(b.seconds))).map_err(|f| (f.errors, f.seconds)))
             }
         };
@@ -171,14 +245,15 @@ impl Grader {
                 // The harness failing to grade one hand-in (it cannot start itself) is
                 // that hand-in's error, said in its results; the class goes on.
                 let graded = match &handin.kind {
-                    Kind::Answers { file } => self.answers(file, &seed, dir),
-                    _ => self.run(handin, &command, &seed, dir),
+                    Kind::Answers { file } => self.answers(&root.join(file), &seed, dir),
+                    _ => self.run(handin, &command, root, &seed, dir, slot),
                 };
                 let (outcome, results) = graded
                     .unwrap_or_else(|why| ("harness error", self.everything_errored(&seed, &format!("the harness could not grade this hand-in: {why}")).to_gradescope()));
                 (outcome, results, build_seconds, start.elapsed().as_secs_f64())
             }
         };
+        let _ = std::fs::remove_dir_all(&job);
         write_atomically(&dir.join("results.json"), &serde_json::to_string_pretty(&results).expect("JSON serialises"))?;
         let record = Record {
             id: handin.id.clone(),
@@ -190,6 +265,8 @@ impl Grader {
             build_seconds,
             grade_seconds,
             key,
+            sandbox: if handin_runs_code(&handin.kind) { self.layers() } else { Vec::new() },
+            notes: staged.notes,
         };
         // An interrupted grading is not kept: the next run grades the hand-in again.
         if outcome == "interrupted" {
@@ -197,7 +274,7 @@ impl Grader {
         } else {
             write_atomically(&dir.join("record.json"), &serde_json::to_string_pretty(&record).expect("a record serialises"))?;
         }
-        Ok(record)
+        Ok((record, results))
     }
 
     /// A report in which every check errored with `why` (a hand-in that could not run).
@@ -209,29 +286,38 @@ impl Grader {
         Report { seed: seed.clone(), results, incomplete: None }
     }
 
+    /// The most points a hand-in can score with this points file.
+    pub fn max_score(&self) -> f64 {
+        self.everything_errored(&Seed::number(0), "").max_score()
+    }
+
     /// An answer file, graded in process (`properties::answers`, milliseconds): its report
     /// into `report.txt`; a file that is not an answer file errors every deliverable.
-    fn answers(&self, file: &Path, seed: &Seed, dir: &Path) -> Result<(&'static str, serde_json::Value), String> {
+    fn answers(&self, file: &Path, seed: &Seed, dir: &Path) -> Result<Graded, String> {
         let (outcome, report) = match properties::answers::file::AnswerFile::read(file) {
             Ok(answers) => ("graded", properties::answers::report(&answers, seed, &self.points)),
             Err(e) => ("errored", properties::answers::errored_report(seed, &self.points, &e.to_string())),
         };
-        write_atomically(&dir.join("report.txt"), &report.to_table())?;
+        write_atomically(&dir.join("report.txt"), &printable(&report.to_table()))?;
         Ok((outcome, report.to_gradescope()))
     }
 
-    /// `midterm grade --cmd COMMAND` in the hand-in's folder, within the hand-in budget:
-    /// its outcome and the `results.json` it wrote.
-    fn run(&self, handin: &Handin, command: &str, seed: &Seed, dir: &Path) -> Result<(&'static str, serde_json::Value), String> {
+    /// `midterm grade --cmd COMMAND` in the staged hand-in's folder `root`, within the
+    /// hand-in budget, its program in the sandbox: its outcome and the `results.json` it
+    /// wrote (into `dir`, which the hand-in cannot reach).
+    fn run(&self, handin: &Handin, command: &str, root: &Path, seed: &Seed, dir: &Path, slot: usize) -> Result<Graded, String> {
         let results = dir.join("grade-results.json");
         let _ = std::fs::remove_file(&results);
         let report_txt = std::fs::File::create(dir.join("report.txt")).map_err(|e| format!("cannot write {}: {e}", dir.join("report.txt").display()))?;
         let mut child = std::process::Command::new(std::env::current_exe().map_err(|e| format!("cannot find midterm itself: {e}"))?);
-        child.args(["grade", "--cmd", command, "--seed-from", &handin.id, "--timeout", &self.options.timeout.to_string()]).arg("--results").arg(&results).arg("--figures").arg(dir.join("figures"));
+        child.args(["grade", "--cmd", command]).arg(format!("--seed-from={}", handin.id)).args(["--timeout", &self.options.timeout.to_string()]).arg("--results").arg(&results).arg("--figures").arg(dir.join("figures"));
         if let Some(points) = &self.options.points {
             child.arg("--points").arg(points);
         }
-        let mut child = child.current_dir(&handin.folder).stdin(std::process::Stdio::null()).stderr(report_txt.try_clone().map_err(|e| format!("cannot write report.txt: {e}"))?).stdout(report_txt).spawn().map_err(|e| format!("cannot start the grading of {}: {e}", handin.id))?;
+        if let Some((_, file)) = &self.sandbox {
+            child.arg("--sandbox-config").arg(file).arg(format!("--sandbox-slot={slot}"));
+        }
+        let mut child = child.current_dir(root).stdin(std::process::Stdio::null()).stderr(report_txt.try_clone().map_err(|e| format!("cannot write report.txt: {e}"))?).stdout(report_txt).spawn().map_err(|e| format!("cannot start the grading of {}: {e}", handin.id))?;
         let deadline = Instant::now() + Duration::from_secs_f64(self.options.handin_budget);
         let mut outcome = "graded";
         loop {
@@ -279,6 +365,16 @@ impl Grader {
     }
 }
 
+/// Whether the hand-in's own code runs (an answer file is data, read by the grader).
+fn handin_runs_code(kind: &Kind) -> bool {
+    !matches!(kind, Kind::Answers { .. })
+}
+
+fn set_mode(path: &Path, mode: u32) -> Result<(), String> {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(path, std::fs::Permissions::from_mode(mode)).map_err(|e| format!("cannot set the mode of {}: {e}", path.display()))
+}
+
 /// Whether SIGINT, SIGTERM or SIGHUP asked `grade-class` to stop.
 fn interrupted() -> bool {
     #[cfg(unix)]
@@ -298,39 +394,74 @@ pub fn grade_class(args: ClassArgs) -> Result<String, String> {
     #[cfg(unix)]
     properties::process::interrupt::stop_on_signal();
     let out = std::path::absolute(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
-    let handins = handin::discover(&args.dir)?;
-    if handins.is_empty() {
+    let (handins, invalid) = handin::discover(&args.dir)?;
+    if handins.is_empty() && invalid.is_empty() {
         return Err(format!("the class folder {} has no hand-in", args.dir.display()));
     }
-    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    std::fs::create_dir_all(out.join("students")).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let grader = Grader::new(args.grading.clone(), &out.join(".build"))?;
+    if sandbox::is_root() && grader.sandbox.is_some() {
+        // The results are the grader's: listable by nobody else (the hand-ins' users).
+        set_mode(&out, 0o711)?;
+        set_mode(&out.join("students"), 0o711)?;
+        set_mode(&out.join(".build"), 0o711)?;
+    }
     let jobs = args.jobs.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |j| j as usize);
     let next = AtomicUsize::new(0);
-    let records: Mutex<Vec<Result<Record, String>>> = Mutex::new(Vec::new());
+    let graded: Mutex<Vec<(Record, Option<serde_json::Value>)>> = Mutex::new(Vec::new());
     std::thread::scope(|scope| {
-        for _ in 0..jobs.min(handins.len()) {
-            scope.spawn(|| loop {
+        for slot in 0..jobs.min(handins.len()) {
+            let (grader, handins, next, graded, out) = (&grader, &handins, &next, &graded, &out);
+            scope.spawn(move || loop {
                 if interrupted() {
                     break;
                 }
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some(handin) = handins.get(i) else { break };
-                let record = grader.grade(handin, &out.join(&handin.id), args.force).map_err(|e| format!("{}: {e}", handin.id));
-                if let Ok(r) = &record {
-                    eprintln!("[{}/{}] {} {} {:.1} / {:.1}", i + 1, handins.len(), r.id, r.outcome, r.score, r.max_score);
-                }
-                records.lock().unwrap_or_else(|p| p.into_inner()).push(record);
+                // One hand-in's failure is its own outcome; the class goes on.
+                let (record, results) = match grader.grade(handin, &student_dir(out, &handin.id), args.force, slot) {
+                    Ok((record, results)) => (record, Some(results)),
+                    Err(why) => (grader.harness_error(handin, &why), None),
+                };
+                eprintln!("[{}/{}] {} {} {:.1} / {:.1}", i + 1, handins.len(), printable(&record.id), record.outcome, record.score, record.max_score);
+                graded.lock().unwrap_or_else(|p| p.into_inner()).push((record, results));
             });
         }
     });
-    let mut records: Vec<Record> = records.into_inner().unwrap_or_else(|p| p.into_inner()).into_iter().collect::<Result<_, _>>()?;
-    records.sort_by(|a, b| a.id.cmp(&b.id));
+    let mut graded = graded.into_inner().unwrap_or_else(|p| p.into_inner());
+    let max = grader.max_score();
+    graded.extend(invalid.into_iter().map(|entry| (entry.record(max), None)));
+    graded.sort_by(|a, b| a.0.id.cmp(&b.0.id));
     let wall = start.elapsed().as_secs_f64();
-    gradebook::write(&out, &records, wall)?;
+    gradebook::write(&out, &graded, wall)?;
+    let records: Vec<Record> = graded.into_iter().map(|(r, _)| r).collect();
     let mut table = gradebook::table(&records, wall, jobs);
+    for record in records.iter().filter(|r| r.outcome == INVALID) {
+        table.push_str(&format!("{}: {}\n", printable(&record.id), printable(&record.notes.join("; "))));
+    }
     if interrupted() {
-        let unfinished = handins.len() - records.iter().filter(|r| r.outcome != "interrupted").count();
+        let unfinished = handins.len() - records.iter().filter(|r| r.outcome != "interrupted" && r.outcome != INVALID).count();
         table.push_str(&format!("INTERRUPTED: {unfinished} of {} hand-ins not graded; run the same command again to resume\n", handins.len()));
     }
     Ok(table)
+}
+
+impl Grader {
+    /// The record of a hand-in the harness could not grade at all (its folder could not be
+    /// written, say).
+    fn harness_error(&self, handin: &Handin, why: &str) -> Record {
+        Record {
+            id: handin.id.clone(),
+            language: "-".into(),
+            outcome: "harness error".into(),
+            score: 0.0,
+            max_score: self.max_score(),
+            seed: Seed::from_id(&handin.id).map_or(0, |s| s.value),
+            build_seconds: None,
+            grade_seconds: 0.0,
+            key: String::new(),
+            sandbox: Vec::new(),
+            notes: vec![why.to_string()],
+        }
+    }
 }

@@ -241,7 +241,7 @@ impl Job {
         }
         let dir = self.work.join("grading");
         let _ = std::fs::remove_dir_all(&dir);
-        let record = self.grader.grade(handin, &dir, true)?;
+        let (record, _) = self.grader.grade(handin, &dir, true, 0)?;
         Ok((record, dir))
     }
 }

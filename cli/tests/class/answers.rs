@@ -24,12 +24,12 @@ fn answer_files_are_hand_ins_of_a_class() {
     assert_eq!(row("alice")[1..5], ["answers", "graded", "23", "23"]);
     assert_eq!(row("bob")[1..5], ["answers", "graded", "8", "23"]);
     assert_eq!(row("carol")[1..4], ["answers", "errored", "0"]);
-    let carol = json(&out.join("carol/results.json"));
+    let carol = json(&out.join("students/carol/results.json"));
     assert!(carol["tests"][0]["output"].as_str().unwrap().contains("Mass"), "{carol}");
-    let report = std::fs::read_to_string(out.join("bob/report.txt")).unwrap();
+    let report = std::fs::read_to_string(out.join("students/bob/report.txt")).unwrap();
     assert!(report.contains("ex2_answer_g") && report.contains("should be a term in sin q1 cos q2"), "{report}");
     // The class pages show an answer file's feedback like a program's.
-    let page = std::fs::read_to_string(out.join("bob/feedback.html")).unwrap();
+    let page = std::fs::read_to_string(out.join("students/bob/feedback.html")).unwrap();
     assert!(page.contains("ex2_answer_g") && page.contains("should be a term in sin q1 cos q2"), "{page}");
     assert!(out.join("summary.html").is_file());
 }

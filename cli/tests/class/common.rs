@@ -39,9 +39,17 @@ pub fn manifest(class: &Path, id: &str, command: &str, language: Option<&str>) {
     std::fs::write(dir.join("submission.toml"), format!("command = {command:?}\n{language}")).unwrap();
 }
 
-/// The oracle, served by `midterm serve` (full marks).
+/// The oracle, served by `midterm serve` (full marks) from a copy of the binary in the
+/// hand-in's own folder: a hand-in may ship any program of its own, but never run the
+/// grader's (the sandbox does not let it).
 pub fn oracle(class: &Path, id: &str) {
-    manifest(class, id, &format!("{} serve", midterm()), Some("rust (oracle)"));
+    manifest(class, id, "./midterm serve", Some("rust (oracle)"));
+    std::fs::copy(midterm(), class.join(id).join("midterm")).unwrap();
+}
+
+/// A student's folder in the output: `OUT/students/<id>`.
+pub fn student(out: &Path, id: &str) -> PathBuf {
+    out.join("students").join(id)
 }
 
 /// A program that never answers.

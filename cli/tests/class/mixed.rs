@@ -32,7 +32,8 @@ fn grades(out: &Path) -> Vec<(String, String, f64)> {
         .map(|line| {
             let fields: Vec<&str> = line.split(',').collect();
             assert_eq!(fields.len(), header.len(), "{line}");
-            let points: f64 = fields[5..].iter().map(|p| p.parse::<f64>().unwrap()).sum();
+            // An entry that could not be graded has no check results.
+            let points: f64 = fields[5..].iter().map(|p| if p.is_empty() { 0.0 } else { p.parse::<f64>().unwrap() }).sum();
             let total: f64 = fields[3].parse().unwrap();
             assert!((points - total).abs() < 1e-9, "the checks' points add up to the total: {line}");
             (fields[0].to_string(), fields[2].to_string(), total)
@@ -68,16 +69,16 @@ fn a_class_of_programs_gets_each_its_grade_and_its_seed() {
     let got = grades(&out);
     assert_eq!(got.iter().map(|(s, o, t)| (s.as_str(), o.as_str(), *t)).collect::<Vec<_>>(), expected, "{table}");
     for (id, _, _) in expected {
-        let results = json(&out.join(id).join("results.json"));
+        let results = json(&common::student(&out, id).join("results.json"));
         assert_eq!(results["extra_data"]["seed"].as_u64(), Some(Seed::from_id(id).unwrap().value), "{id}'s seed is the hash of its id");
         assert!(results["output"].as_str().unwrap().contains(&Seed::from_id(id).unwrap().value.to_string()), "the seed is printed");
-        assert!(std::fs::read_to_string(out.join(id).join("report.txt")).unwrap().contains("seed"), "{id}'s report.txt");
+        assert!(std::fs::read_to_string(common::student(&out, id).join("report.txt")).unwrap().contains("seed"), "{id}'s report.txt");
     }
-    let frank = json(&out.join("frank/results.json"));
+    let frank = json(&out.join("students/frank/results.json"));
     assert!(message_of(&frank, "kinematics_matches_oracle").contains("status 3"), "{}", message_of(&frank, "kinematics_matches_oracle"));
-    let eve = json(&out.join("eve/results.json"));
+    let eve = json(&out.join("students/eve/results.json"));
     assert!(message_of(&eve, "kinematics_matches_oracle").contains("ERRORED"));
-    let eve_seconds = json(&out.join("eve/record.json"))["grade_seconds"].as_f64().unwrap();
+    let eve_seconds = json(&out.join("students/eve/record.json"))["grade_seconds"].as_f64().unwrap();
     assert!(eve_seconds < 60.0, "a hanging hand-in is given up in seconds: {eve_seconds} s");
     assert!(table.contains("hand-ins graded in") && table.contains("2 jobs"), "{table}");
     eprintln!("class of 4 graded in {wall:?}");
@@ -115,7 +116,7 @@ fn seeds_differ_between_students_and_a_regrade_gives_the_same_cases() {
     // The cases and verdicts, what a regrade must reproduce (not the timings, nor the
     // child's stderr excerpt, which depends on when its pipe was read).
     let cases = |id: &str| {
-        let results = json(&out.join(id).join("results.json"));
+        let results = json(&common::student(&out, id).join("results.json"));
         let first_line = |m: &Value| m.as_str().unwrap_or_default().lines().next().unwrap_or_default().to_string();
         let tests: Vec<Value> = results["tests"]
             .as_array()
@@ -152,7 +153,7 @@ fn a_rerun_reuses_unchanged_handins_and_grades_changed_ones() {
     let changed = ok(&grade_class(&class, &out, &[]));
     let rows = grades(&out);
     assert_eq!((rows[0].1.as_str(), rows[1].1.as_str()), ("cached", "errored"), "{changed}");
-    assert!(message_of(&json(&out.join("ben/results.json")), "kinematics_matches_oracle").contains("status 4"));
+    assert!(message_of(&json(&out.join("students/ben/results.json")), "kinematics_matches_oracle").contains("status 4"));
 }
 
 /// An interrupted run (SIGINT while a hand-in is graded) writes the gradebook of the
@@ -178,7 +179,7 @@ fn an_interrupted_class_resumes_where_it_stopped() {
         .unwrap();
     // Interrupt while the second hand-in is graded.
     let deadline = Instant::now() + Duration::from_secs(120);
-    while !(out.join("a1/record.json").is_file() && out.join("a2/report.txt").is_file()) {
+    while !(out.join("students/a1/record.json").is_file() && out.join("students/a2/report.txt").is_file()) {
         assert!(Instant::now() < deadline, "the first hand-in was never graded");
         std::thread::sleep(Duration::from_millis(20));
     }
@@ -193,8 +194,8 @@ fn an_interrupted_class_resumes_where_it_stopped() {
     assert!(interrupted.status.signal() == Some(libc::SIGINT) || interrupted.status.code() == Some(130), "ends by the signal: {}", interrupted.status);
     assert!(text.contains("INTERRUPTED") && text.contains("run the same command again"), "{text}");
     assert!(out.join("grades.csv").is_file(), "the gradebook of the hand-ins done is written");
-    assert!(!out.join("a2/record.json").exists(), "an interrupted grading is not kept");
-    assert!(!out.join("a3/results.json").exists(), "no hand-in starts after the interrupt");
+    assert!(!out.join("students/a2/record.json").exists(), "an interrupted grading is not kept");
+    assert!(!out.join("students/a3/results.json").exists(), "no hand-in starts after the interrupt");
 
     let resumed = ok(&run(&["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "1"], &[]));
     let rows = grades(&out);
@@ -202,25 +203,31 @@ fn an_interrupted_class_resumes_where_it_stopped() {
     assert!(rows.iter().all(|r| r.2 == 18.0), "the grades of an uninterrupted run: {rows:?}");
 }
 
-/// An entry of the class folder that is no hand-in stops the run before any grading,
-/// naming it (a class never loses a student silently); so do two hand-ins of one id.
+/// An entry of the class folder that is no hand-in is that entry's outcome alone: the class
+/// is graded, and the entry's row says why (a class never loses a student silently). Two
+/// hand-ins of one id (up to case) are both refused, each naming the other, and the rest
+/// are graded.
 #[test]
-fn an_entry_that_is_no_handin_or_a_duplicate_id_is_an_error_naming_it() {
+fn an_entry_that_is_no_handin_or_a_duplicate_id_is_its_own_outcome() {
     let dir = scratch("entries");
     let (class, out) = (dir.join("in"), dir.join("out"));
     std::fs::create_dir_all(class.join("notes")).unwrap();
     common::python(&class, "alice");
-    let output = grade_class(&class, &out, &[]);
-    let err = String::from_utf8_lossy(&output.stderr);
-    assert!(!output.status.success() && err.contains("notes") && err.contains("not a hand-in"), "{err}");
-    assert!(!out.join("alice").exists(), "nothing is graded");
-
-    std::fs::remove_dir(class.join("notes")).unwrap();
+    common::python(&class, "bob");
     common::manifest(&class, "alice-again", "exit 1", None);
-    std::fs::write(class.join("alice-again/submission.toml"), "command = \"exit 1\"\nstudent_id = \"alice\"\n").unwrap();
-    let output = grade_class(&class, &out, &[]);
-    let err = String::from_utf8_lossy(&output.stderr);
-    assert!(!output.status.success() && err.contains("two hand-ins have the student id \"alice\""), "{err}");
+    std::fs::write(class.join("alice-again/submission.toml"), "command = \"exit 1\"\nstudent_id = \"Alice\"\n").unwrap();
+    let table = ok(&grade_class(&class, &out, &[]));
+    let rows = grades(&out);
+    let row = |id: &str| rows.iter().find(|r| r.0 == id).unwrap_or_else(|| panic!("no row {id}: {rows:?}")).clone();
+    assert_eq!((row("bob").1.as_str(), row("bob").2), ("graded", 18.0), "{table}");
+    assert_eq!(row("notes").1, "invalid hand-in", "{table}");
+    assert_eq!(row("alice.py").1, "invalid hand-in", "{table}");
+    assert_eq!(row("alice-again").1, "invalid hand-in", "{table}");
+    assert!(table.contains("notes: ") && table.contains("not a hand-in"), "{table}");
+    assert!(table.contains("\"alice-again\"") && table.contains("\"alice.py\""), "each duplicate names the other:\n{table}");
+    assert!(!common::student(&out, "alice").exists(), "neither claim of alice is graded");
+    let summary = json(&out.join("summary.json"));
+    assert_eq!(summary["students"], 4);
 }
 
 /// Rust hand-ins, each built into its own runner process: the example crate gets its
@@ -248,16 +255,16 @@ fn a_mixed_class_with_rust_crates_gets_the_expected_grades() {
     assert_eq!((carol.1.as_str(), carol.2), ("graded", 35.0), "{table}");
     let dave = find("dave");
     assert_eq!((dave.1.as_str(), dave.2), ("build failed", 0.0), "{table}");
-    let dave_results = json(&out.join("dave/results.json"));
+    let dave_results = json(&out.join("students/dave/results.json"));
     let message = message_of(&dave_results, "pg_matches_oracle");
     assert!(message.contains("does not compile") && message.contains("src/lib.rs") && message.contains("error"), "{message}");
     let gus = find("gus");
     assert_eq!(gus.1, "graded", "{table}");
     assert!(gus.2 > 0.0 && gus.2 < carol.2, "gus loses the checks that call the pseudoinverse only: {gus:?}, {table}");
-    let gus_results = json(&out.join("gus/results.json"));
+    let gus_results = json(&out.join("students/gus/results.json"));
     assert!(message_of(&gus_results, "pseudoinverse_penrose").contains("SIGABRT"), "{}", message_of(&gus_results, "pseudoinverse_penrose"));
     for id in ["carol", "dave", "gus"] {
-        let record = json(&out.join(id).join("record.json"));
+        let record = json(&common::student(&out, id).join("record.json"));
         assert!(record["build_seconds"].as_f64().is_some_and(|s| s > 0.0), "{id}: {record}");
         assert_eq!(record["language"], "rust");
     }
@@ -277,6 +284,6 @@ fn invalid_class_options_are_errors_naming_the_option() {
         let err = String::from_utf8_lossy(&output.stderr);
         assert_eq!(output.status.code(), Some(2), "{option} {value}: {err}");
         assert!(err.contains(option.trim_start_matches('-')) && !err.contains("panicked"), "{option} {value}: {err}");
-        assert!(!out.join("alice/results.json").exists(), "{option} {value}: nothing is graded");
+        assert!(!out.join("students/alice/results.json").exists(), "{option} {value}: nothing is graded");
     }
 }

@@ -7,9 +7,11 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-/// The hostile hand-in: its student id, its language and what its program writes to
-/// stderr (which lands in every check's message) are all markup.
-const MALLORY: &str = "mallory<img src=x onerror=alert(1)> #1";
+/// The hostile hand-in: its language and what its program writes to stderr (which lands in
+/// every check's message) are markup; so is the name of another entry, which is no student
+/// id (it is refused, and its name shown).
+const MALLORY: &str = "mallory";
+const MALLORY_ENTRY: &str = "mallory<img src=x onerror=alert(1)> #1";
 const MALLORY_LANGUAGE: &str = "<script>alert('language')</script>";
 const MALLORY_STDERR: &str = "<script>alert(\"stderr\")</script> & more";
 
@@ -30,6 +32,7 @@ fn graded() -> &'static (PathBuf, PathBuf) {
         // at once, or just before the exit, a loaded machine can report the exit without it.
         let command = format!("sleep 1; printf '%s\\n' '{MALLORY_STDERR}' >&2; sleep 1; exit 3");
         std::fs::write(class.join("mallory/submission.toml"), format!("command = {command:?}\nstudent_id = {MALLORY:?}\nlanguage = {MALLORY_LANGUAGE:?}\n")).unwrap();
+        common::manifest(&class, MALLORY_ENTRY, "exit 1", None);
         let run = common::run(&["grade-class", &class.display().to_string(), "--out", &out.display().to_string(), "--jobs", "2", "--timeout", "5"], &[]);
         assert!(run.status.success(), "grade-class failed:\n{}", String::from_utf8_lossy(&run.stderr));
         (class, out)
@@ -75,8 +78,9 @@ fn assert_self_contained(page: &str, what: &str) {
 fn the_pages_show_totals_checks_and_failures_with_every_text_escaped() {
     let (_, out) = graded();
     let summary = common::json(&out.join("summary.json"));
-    let records = summary["records"].as_array().unwrap();
-    assert_eq!(records.len(), 4);
+    let all = summary["records"].as_array().unwrap();
+    assert_eq!(all.len(), 5);
+    let (records, refused): (Vec<&Value>, Vec<&Value>) = all.iter().partition(|r| r["outcome"] != "invalid hand-in");
     let class_page = read(&out.join("summary.html"));
     assert_self_contained(&class_page, "summary.html");
     // The histogram has its ten bins, the pass-rate chart one bar per check.
@@ -90,13 +94,13 @@ fn the_pages_show_totals_checks_and_failures_with_every_text_escaped() {
     for record in records {
         let id = record["id"].as_str().unwrap();
         let total = format!("{} / {}", points(record["score"].as_f64().unwrap()), points(record["max_score"].as_f64().unwrap()));
-        assert!(class_page.contains(&format!("<a href=\"{}/feedback.html\">{}</a>", url_segment(id), escaped(id))), "no link to {id}");
+        assert!(class_page.contains(&format!("<a href=\"students/{}/feedback.html\">{}</a>", url_segment(id), escaped(id))), "no link to {id}");
         assert!(class_page.contains(&total), "no total of {id}");
 
-        let page = read(&out.join(id).join("feedback.html"));
+        let page = read(&common::student(&out, id).join("feedback.html"));
         assert_self_contained(&page, &format!("{id}'s page"));
         assert!(page.contains(&format!("<strong id=\"total\">{total}</strong>")), "{id}'s page has no total {total}");
-        let results = common::json(&out.join(id).join("results.json"));
+        let results = common::json(&common::student(&out, id).join("results.json"));
         assert!(page.contains(&results["extra_data"]["seed"].to_string()), "{id}'s page has no seed");
         for test in tests_of(&results) {
             let (name, status, e) = (test["name"].as_str().unwrap(), test["extra_data"]["status"].as_str().unwrap(), &test["extra_data"]);
@@ -125,21 +129,26 @@ fn the_pages_show_totals_checks_and_failures_with_every_text_escaped() {
     }
 
     // The Python example fails, errs on nothing and leaves checks out; its figures are inline.
-    let alice = read(&out.join("alice/feedback.html"));
+    let alice = read(&out.join("students/alice/feedback.html"));
     assert!(alice.contains("<h2 id=\"failed\">Failed (") && alice.contains("<h2 id=\"not-implemented\">Not implemented (") && !alice.contains("<h2 id=\"errored\">"));
     assert!(alice.contains("<table class=\"diff\">"), "the Python example's wrong dynamics show expected against obtained");
     assert!(alice.contains("<figure>\n<svg") && alice.contains("<polyline"), "a failing planar case is drawn");
     assert!(alice.contains("MIDTERM_SEED=") && alice.contains("--seed-from &quot;alice&quot;"), "the re-run hint");
-    let olivia = read(&out.join("olivia/feedback.html"));
+    let olivia = read(&out.join("students/olivia/feedback.html"));
     assert!(olivia.contains("<h2 id=\"passed\">Passed (48)</h2>") && !olivia.contains("<section"), "the oracle passes everything");
-    let hugo = read(&out.join("hugo/feedback.html"));
+    let hugo = read(&out.join("students/hugo/feedback.html"));
     assert!(hugo.contains("<h2 id=\"errored\">Errored (48)</h2>") && hugo.contains("no reply to the first request"), "a program that never answers errs");
 
     // The hostile hand-in's text is shown, escaped, everywhere it appears.
-    let mallory = read(&out.join(MALLORY).join("feedback.html"));
+    let mallory = read(&common::student(&out, MALLORY).join("feedback.html"));
     assert!(mallory.contains(&escaped(MALLORY_STDERR)), "the stderr in the messages");
     assert!(mallory.contains(&format!("<h1>Feedback: {}</h1>", escaped(MALLORY))) && mallory.contains(&escaped(MALLORY_LANGUAGE)));
     assert!(class_page.contains(&escaped(MALLORY_LANGUAGE)));
+    // The entry whose name is no id: its row, its name and its reason, escaped, no page.
+    assert_eq!(refused.len(), 1);
+    assert!(class_page.contains(&format!("<tr><td>{}</td>", escaped(MALLORY_ENTRY))), "the refused entry's row");
+    assert!(class_page.contains("must start with a letter or a digit") || class_page.contains("ids are letters, digits"), "its reason");
+    assert!(!common::student(out, MALLORY_ENTRY).exists());
 }
 
 /// Copies a folder, recursively.
@@ -162,14 +171,14 @@ fn hand_ins_whose_results_are_reused_get_their_pages_too() {
     let _ = std::fs::remove_dir_all(&again);
     copy_dir(out, &again);
     std::fs::remove_file(again.join("summary.html")).unwrap();
-    std::fs::remove_file(again.join("alice/feedback.html")).unwrap();
-    std::fs::write(again.join("olivia/feedback.html"), "stale").unwrap();
+    std::fs::remove_file(again.join("students/alice/feedback.html")).unwrap();
+    std::fs::write(again.join("students/olivia/feedback.html"), "stale").unwrap();
     let run = common::run(&["grade-class", &class.display().to_string(), "--out", &again.display().to_string(), "--jobs", "2"], &[]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let summary = common::json(&again.join("summary.json"));
-    assert!(summary["records"].as_array().unwrap().iter().all(|r| r["outcome"] == "cached"), "{summary}");
-    assert_eq!(read(&again.join("alice/feedback.html")), read(&out.join("alice/feedback.html")));
-    assert!(read(&again.join("olivia/feedback.html")).contains("<strong id=\"total\">76 / 76</strong>"));
+    assert!(summary["records"].as_array().unwrap().iter().all(|r| r["outcome"] == "cached" || r["outcome"] == "invalid hand-in"), "{summary}");
+    assert_eq!(read(&again.join("students/alice/feedback.html")), read(&out.join("students/alice/feedback.html")));
+    assert!(read(&again.join("students/olivia/feedback.html")).contains("<strong id=\"total\">76 / 76</strong>"));
     // The summary says what the grading was, not only that it was reused.
     let class_page = read(&again.join("summary.html"));
     assert!(class_page.contains("<td>graded <span class=\"muted\">(cached)</span></td>") && class_page.contains("<td>errored <span class=\"muted\">(cached)</span></td>"));
@@ -270,15 +279,15 @@ mod rendered {
         assert!(!dom.contains("<img") && !dom.contains("<script") && dom.contains("mallory&lt;img src=x onerror=alert(1)&gt; #1"), "the hostile id is not escaped in the rendered summary");
 
         // A student's page: the total, the failing checks in full with a figure.
-        let dom = headless(&["--dump-dom"], &file_url(&out.join("alice/feedback.html")), &profile);
+        let dom = headless(&["--dump-dom"], &file_url(&out.join("students/alice/feedback.html")), &profile);
         assert!(dom.contains(&format!("<strong id=\"total\">{alice_total}</strong>")), "alice's total is not on her rendered page");
-        let results = common::json(&out.join("alice/results.json"));
+        let results = common::json(&out.join("students/alice/results.json"));
         for test in tests_of(&results) {
             assert!(dom.contains(&format!("<code>{}</code>", test["name"].as_str().unwrap())), "{} is not on alice's rendered page", test["name"]);
         }
         assert!(dom.contains("<section class=\"check failed\"") && dom.contains("<section class=\"check not-implemented\""));
         assert!(dom.contains("<figure>") && dom.contains("<polyline"), "no figure on alice's rendered page");
-        let dom = headless(&["--dump-dom"], &file_url(&out.join(MALLORY).join("feedback.html")), &profile);
+        let dom = headless(&["--dump-dom"], &file_url(&common::student(&out, MALLORY).join("feedback.html")), &profile);
         assert!(!dom.contains("<script") && !dom.contains("<img") && dom.contains("&lt;script&gt;alert(\"stderr\")&lt;/script&gt; &amp; more"), "the hostile stderr is not escaped on the rendered page");
 
         // What a person sees: screenshots of both pages, far from a blank page's.
@@ -293,7 +302,7 @@ mod rendered {
             png_size(&png)
         };
         let (_, _, blank_bytes) = shoot(&blank, "blank.png");
-        for (page, name) in [(out.join("summary.html"), "summary.png"), (out.join("alice/feedback.html"), "alice.png")] {
+        for (page, name) in [(out.join("summary.html"), "summary.png"), (out.join("students/alice/feedback.html"), "alice.png")] {
             let (width, height, bytes) = shoot(&page, name);
             assert_eq!((width, height), (1000, 1400), "{name}'s size");
             assert!(bytes > 5 * blank_bytes, "{name} looks blank: {bytes} bytes against {blank_bytes} for a blank page (see {})", shots.display());

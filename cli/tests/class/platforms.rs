@@ -148,7 +148,7 @@ fn gradescope_bundle_grades_a_python_hand_in_and_a_hanging_one() {
     args.extend_from_slice(FAST);
     let done = common::run(&args, &[]);
     assert!(done.status.success(), "{}", String::from_utf8_lossy(&done.stderr));
-    let class_results = common::json(&out.join("1234/results.json"));
+    let class_results = common::json(&common::student(&out, "1234").join("results.json"));
     let verdicts = |r: &Value| r["tests"].as_array().unwrap().iter().map(|t| (t["name"].clone(), t["score"].clone(), t["extra_data"]["status"].clone())).collect::<Vec<_>>();
     assert_eq!(verdicts(&results), verdicts(&class_results));
     assert_eq!(results["score"], class_results["score"]);

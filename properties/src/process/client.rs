@@ -232,12 +232,19 @@ impl State {
     }
 }
 
+/// How a child is started, given the command line (relative paths made absolute) and its
+/// working folder: the program, its arguments, environment and working folder. The client
+/// adds the pipes. By default `sh -c COMMAND` in its own process group with only `PATH`;
+/// a sandbox gives its launcher instead (which starts a session of its own).
+pub type Spawner = Arc<dyn Fn(&str, &std::path::Path) -> Command + Send + Sync>;
+
 /// A submission living in another process.
 pub struct ProcessSubmission {
     /// The command line as run, relative paths made absolute.
     command: String,
     timeout: Duration,
     workdir: std::path::PathBuf,
+    spawner: Option<Spawner>,
     state: Mutex<State>,
     /// Set by [`ProcessSubmission::shutdown`]: no child is started any more.
     closed: AtomicBool,
@@ -258,7 +265,13 @@ impl ProcessSubmission {
             Ok(cwd) => super::command::absolute_paths(command, &cwd),
             Err(_) => command.to_string(),
         };
-        Ok(ProcessSubmission { command, timeout, workdir, state: Mutex::default(), closed: AtomicBool::new(false), group: AtomicU32::new(0) })
+        Ok(ProcessSubmission { command, timeout, workdir, spawner: None, state: Mutex::default(), closed: AtomicBool::new(false), group: AtomicU32::new(0) })
+    }
+
+    /// The same child, started by `spawner` instead of `sh -c` (a sandbox's launcher).
+    pub fn with_spawner(mut self, spawner: Spawner) -> Self {
+        self.spawner = Some(spawner);
+        self
     }
 
     /// The command line as it is run (relative paths made absolute).
@@ -278,9 +291,16 @@ impl ProcessSubmission {
     fn start(&self) -> Result<Running, String> {
         #[cfg(unix)]
         interrupt::install();
-        let mut command = Command::new("sh");
-        #[cfg(unix)]
-        std::os::unix::process::CommandExt::process_group(&mut command, 0);
+        let mut command = match &self.spawner {
+            Some(spawn) => spawn(&self.command, &self.workdir),
+            None => {
+                let mut sh = Command::new("sh");
+                #[cfg(unix)]
+                std::os::unix::process::CommandExt::process_group(&mut sh, 0);
+                sh.arg("-c").arg(&self.command).env_clear().env("PATH", std::env::var_os("PATH").unwrap_or_default()).current_dir(&self.workdir);
+                sh
+            }
+        };
         #[cfg(target_os = "linux")]
         // SAFETY: the closure runs in the forked child before exec and only makes a system
         // call (prctl), which is async-signal-safe.
@@ -292,11 +312,6 @@ impl ProcessSubmission {
             });
         }
         let mut child = command
-            .arg("-c")
-            .arg(&self.command)
-            .env_clear()
-            .env("PATH", std::env::var_os("PATH").unwrap_or_default())
-            .current_dir(&self.workdir)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
