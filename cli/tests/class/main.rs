@@ -7,6 +7,7 @@
 mod schema;
 mod common;
 mod answers;
+mod hostile;
 mod mixed;
 mod pages;
 mod platforms;
