@@ -70,8 +70,23 @@ pub struct GradingOptions {
     /// The cargo profile of the runners.
     #[arg(long, default_value = "release")]
     pub cargo_profile: String,
+    /// PrairieLearn (which has no per-test visibility): the checks the points file does not
+    /// make `visible` are `listed` with their points only, or `omitted` from the results.
+    #[arg(long, value_enum, default_value_t = HiddenChecks::Listed)]
+    pub hidden_checks: HiddenChecks,
     #[command(flatten)]
     pub sandbox: SandboxArgs,
+}
+
+/// How a platform without per-test visibility shows the checks that are not `visible`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum HiddenChecks {
+    /// Listed with their points, without their messages.
+    #[default]
+    Listed,
+    /// Left out of the results: the student sees neither their names nor their points
+    /// (the score still counts them).
+    Omitted,
 }
 
 /// What happened to one hand-in, as `OUT/<id>/record.json` keeps it.

@@ -160,6 +160,28 @@ impl BundleOptions {
         if let Some(target) = &g.target_dir {
             args.push_str(&format!(" --target-dir {}", handin::shell_quote(target)));
         }
+        if g.hidden_checks == crate::class::HiddenChecks::Omitted {
+            args.push_str(" --hidden-checks omitted");
+        }
+        let (sandbox, default) = (&g.sandbox, crate::sandbox::SandboxArgs::default());
+        if sandbox.no_sandbox {
+            args.push_str(" --no-sandbox");
+        }
+        for (flag, value, default) in [
+            ("--sandbox-uid", u64::from(sandbox.sandbox_uid), u64::from(default.sandbox_uid)),
+            ("--memory-limit", sandbox.memory_limit, default.memory_limit),
+            ("--process-limit", sandbox.process_limit, default.process_limit),
+            ("--file-size-limit", sandbox.file_size_limit, default.file_size_limit),
+            ("--open-files-limit", sandbox.open_files_limit, default.open_files_limit),
+            ("--scratch-limit", sandbox.scratch_limit, default.scratch_limit),
+        ] {
+            if value != default {
+                args.push_str(&format!(" {flag} {value}"));
+            }
+        }
+        for dir in &sandbox.sandbox_allow {
+            args.push_str(&format!(" --sandbox-allow {}", handin::shell_quote(dir)));
+        }
         Ok(args)
     }
 }

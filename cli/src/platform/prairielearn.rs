@@ -211,14 +211,14 @@ fn grade_job(grade: &Path, job: &Job) -> (Value, String) {
         }
     };
     let head = format!("Graded {}: {}; {cases}.", super::describe(&handin), super::outcome(&record, &job.options));
-    let json = results(&gs, &record, &dir.join("figures"), &head);
+    let json = results(&gs, &record, &dir.join("figures"), &head, job.options.hidden_checks);
     let summary = format!("{head} {}", gs["output"].as_str().unwrap_or_default());
     (json, summary)
 }
 
 /// PrairieLearn's results from the Gradescope results of `Grader` (what `grade-class`
 /// writes): see the module's doc.
-fn results(gs: &Value, record: &Record, figures: &Path, head: &str) -> Value {
+fn results(gs: &Value, record: &Record, figures: &Path, head: &str, hidden: crate::class::HiddenChecks) -> Value {
     let tests = gs["tests"].as_array().cloned().unwrap_or_default();
     if ["build failed", "errored", "harness error"].contains(&record.outcome.as_str()) {
         // Every check errored with the same reason: the compiler's errors, why the program
@@ -228,8 +228,10 @@ fn results(gs: &Value, record: &Record, figures: &Path, head: &str) -> Value {
         return json!({ "gradable": false, "message": message, "format_errors": [why] });
     }
     let mut image_bytes = 0;
+    let shown = |t: &&Value| hidden == crate::class::HiddenChecks::Listed || matches!(t["visibility"].as_str(), Some("visible") | None);
     let tests: Vec<Value> = tests
         .iter()
+        .filter(shown)
         .map(|t| {
             let name = t["name"].as_str().unwrap_or_default();
             let mut test = json!({

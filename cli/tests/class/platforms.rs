@@ -72,7 +72,9 @@ impl Gradescope {
         let root = dir.join("root");
         let source = root.join("autograder/source");
         extract_zip(&zip, &source);
-        for needed in ["setup.sh", "run_autograder", "points.toml", "harness/Cargo.lock", "harness/properties/src/lib.rs"] {
+        let binary = options.contains(&"--binary");
+        let needed: &[&str] = if binary { &["setup.sh", "run_autograder", "points.toml", "bin/midterm"] } else { &["setup.sh", "run_autograder", "points.toml", "harness/Cargo.lock", "harness/properties/src/lib.rs"] };
+        for needed in needed {
             assert!(source.join(needed).is_file(), "the zip has no {needed}");
         }
         std::fs::copy(source.join("run_autograder"), root.join("autograder/run_autograder")).unwrap();
@@ -128,6 +130,10 @@ fn gradescope_bundle_grades_a_python_hand_in_and_a_hanging_one() {
     let (log, _, results) = gs.grade(Some(midterm()));
     let output = results["output"].as_str().unwrap();
     assert!(output.contains("Graded a Python program (student.py): graded") && output.contains("\"1234\""), "{output}");
+    // A hidden check: what students see at once says nothing of it, nor the total
+    // (Gradescope hides the total while a test is hidden).
+    assert!(output.contains("the 47 visible checks:") && output.contains("1 other checks and the total are shown when their visibility allows"), "{output}");
+    assert!(!output.contains("score ") && !output.contains("/ 80"), "{output}");
     assert!(log.contains("check") && log.contains("pg_realises_primary_task"), "the instructors' stdout has the report: {log}");
     assert_eq!(results["extra_data"]["seed_from"], "1234");
     let max = results["extra_data"]["max_score"].as_f64().unwrap();
@@ -321,11 +327,114 @@ fn prairielearn_binary_bundle_grades_a_python_hand_in() {
     assert!((score - points / max).abs() < 1e-12 && score > 0.0 && score < 1.0, "{score} vs {points} / {max}");
     let hidden = tests.iter().find(|t| t["name"] == "pg_realises_primary_task").unwrap();
     assert!(hidden.get("output").is_none() && hidden["message"].as_str().unwrap().contains("hidden"), "{hidden}");
+    // The course may choose to leave such checks out altogether (Gradescope's rule).
+    let omitting = PrairieLearn::build("omitted", &[&options[..], &["--hidden-checks", "omitted"]].concat());
+    omitting.job(Some(7), |student| common::python(student, "student"));
+    let (_, _, omitted) = omitting.grade(None, &path);
+    let names: Vec<&str> = omitted["tests"].as_array().unwrap().iter().map(|t| t["name"].as_str().unwrap()).collect();
+    assert!(!names.contains(&"pg_realises_primary_task") && names.len() == tests.len() - 1, "{names:?}");
     assert!(tests.iter().any(|t| t["images"][0]["url"].as_str().is_some_and(|u| u.starts_with("data:image/svg+xml;base64,"))), "a failing check's figure is attached");
 
     pl.job(Some(7), |student| common::rust_crate(student.parent().unwrap(), "student", |lib| lib));
     let (_, _, results) = pl.grade(None, &path);
     assert!(not_gradable(&results).contains("cannot build Rust crates"), "{results}");
+}
+
+// ---------------------------------------------------------------- Hostile hand-ins
+
+/// A hand-in that attacks the platform's container: it tries to execute the shipped
+/// `midterm` and the grader's own binary, read the points file, write the results file, and
+/// signal the processes above it; it reports on stderr, which lands in its results.
+fn hostile_platform_hand_in(dir: &Path, shipped: &Path, points: &Path, results: &Path) {
+    let program = format!(
+        r#"import os, sys, time, signal
+sys.stdin.readline()
+def report(ok, what, why=""):
+    sys.stderr.write(("ATTACK-SUCCEEDED: " if ok else "attack-denied: ") + what + " " + str(why) + "\n")
+    sys.stderr.flush()
+def attempt(what, f):
+    try:
+        report(True, what, f())
+    except Exception as e:
+        report(False, what, type(e).__name__)
+for exe in [{shipped:?}, {grader:?}]:
+    try:
+        os.execv(exe, [exe, "serve"])
+    except Exception as e:
+        report(False, "exec " + exe, type(e).__name__)
+attempt("read the points file", lambda: len(open({points:?}).read()))
+attempt("write the results", lambda: open({results:?}, "w").write('{{"score": 1000}}'))
+reachable = []
+for p in range(1, os.getpid() + 2000):
+    if p in (os.getpid(), os.getppid()):
+        continue
+    try:
+        os.kill(p, 0)
+        reachable.append(p)
+    except OSError:
+        pass
+report(bool(reachable), "signal processes outside the sandbox", reachable[:10])
+time.sleep(0.5)
+sys.exit(1)
+"#,
+        shipped = shipped.display().to_string(),
+        grader = midterm(),
+        points = points.display().to_string(),
+        results = results.display().to_string(),
+    );
+    std::fs::write(dir.join("hostile.py"), program).unwrap();
+}
+
+/// What a hostile hand-in's results must show: nothing earned, every attack denied.
+fn assert_denied(results: &Value, score: &str) {
+    let text = results.to_string();
+    assert!(!text.contains("ATTACK-SUCCEEDED"), "{text}");
+    for attack in ["exec ", "read the points file", "write the results", "signal processes outside the sandbox"] {
+        assert!(text.contains(&format!("attack-denied: {attack}")), "{attack}: {text}");
+    }
+    assert_eq!(results[score].as_f64(), Some(0.0), "{text}");
+}
+
+fn file_hash(path: &Path) -> Vec<u8> {
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// On Gradescope (as root, as Gradescope runs it) a hand-in can neither execute the
+/// shipped midterm or the grader, nor read the points, nor write the results; it scores 0
+/// and the bundle's files are unchanged.
+#[test]
+#[cfg(target_os = "linux")]
+fn gradescope_hostile_hand_in_reaches_nothing_of_the_grader() {
+    let gs = Gradescope::build("hostile", &[&["--binary", midterm()], FAST].concat());
+    let (shipped, points) = (gs.autograder().join("source/bin/midterm"), gs.autograder().join("source/points.toml"));
+    make_executable(&shipped);
+    let before = (file_hash(&shipped), file_hash(&points));
+    let sub = gs.submission(&[666]);
+    hostile_platform_hand_in(&sub, &shipped, &points, &gs.autograder().join("results/results.json"));
+    let (_, _, results) = gs.grade(None);
+    assert_denied(&results, "score");
+    assert_eq!(before, (file_hash(&shipped), file_hash(&points)), "the bundle's binary and points are unchanged");
+}
+
+/// The same on PrairieLearn: the shipped midterm in serverFilesCourse, the question's
+/// points and the results are out of the hand-in's reach.
+#[test]
+#[cfg(target_os = "linux")]
+fn prairielearn_hostile_hand_in_reaches_nothing_of_the_grader() {
+    let pl = PrairieLearn::build("hostile", &[&["--binary", midterm()], FAST].concat());
+    let grade = pl.root.join("grade");
+    let (shipped, points) = (grade.join("serverFilesCourse/midterm/bin/midterm"), grade.join("tests/points.toml"));
+    pl.job(Some(9), |student| hostile_platform_hand_in(student, &shipped, &points, &grade.join("results/results.json")));
+    let before = (file_hash(&shipped), file_hash(&points));
+    let (_, _, results) = pl.grade(None, &[("PATH", "/usr/bin:/bin")]);
+    // A program that never answers is not gradable on PrairieLearn (no attempt counted).
+    let text = results.to_string();
+    assert!(!text.contains("ATTACK-SUCCEEDED"), "{text}");
+    for attack in ["exec ", "read the points file", "write the results", "signal processes outside the sandbox"] {
+        assert!(text.contains(&format!("attack-denied: {attack}")), "{attack}: {text}");
+    }
+    assert_eq!(results["gradable"], false, "{text}");
+    assert_eq!(before, (file_hash(&shipped), file_hash(&points)));
 }
 
 // ---------------------------------------------------------------- Rust hand-ins

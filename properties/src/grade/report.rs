@@ -220,7 +220,25 @@ impl Report {
                 })
             })
             .collect();
-        let mut output = format!("{}; seed {} ({}); {} checks", self.summary(), self.seed, self.seed.rerun_hint(), self.results.len());
+        // What a student sees at once: while a check is not visible, Gradescope hides the
+        // total, and so does this line: counts of the visible checks only.
+        let shown: Vec<&CheckResult> = self.results.iter().filter(|r| r.visibility == Visibility::Visible).collect();
+        let concealed = self.results.len() - shown.len();
+        let mut output = if concealed == 0 {
+            format!("{}; seed {} ({}); {} checks", self.summary(), self.seed, self.seed.rerun_hint(), self.results.len())
+        } else {
+            let count = |status: Status| shown.iter().filter(|r| r.status == status).count();
+            format!(
+                "the {} visible checks: {} passed, {} failed, {} not implemented, {} errored; {concealed} other checks and the total are shown when their visibility allows; seed {} ({})",
+                shown.len(),
+                count(Status::Passed),
+                count(Status::Failed),
+                count(Status::NotImplemented),
+                count(Status::Errored),
+                self.seed,
+                self.seed.rerun_hint()
+            )
+        };
         if let Some(why) = &self.incomplete {
             output = format!("INCOMPLETE ({why}): the checks not run score 0.\n{output}");
         }

@@ -22,6 +22,9 @@ WORKDIR /opt/midterm/harness
 RUN cargo build --release --locked -p midterm-cli --target-dir /opt/midterm/harness/target \
     && ln -s /opt/midterm/harness/target/release/midterm /usr/local/bin/midterm \
     && midterm --version \
-    && MIDTERM_CASE_SCALE=0.05 midterm autograder warm --points /opt/midterm/harness/fixtures/points.toml {{GRADING_ARGS}}
+    && MIDTERM_CASE_SCALE=0.05 midterm autograder warm --points /opt/midterm/harness/fixtures/points.toml {{GRADING_ARGS}} \
+    && chmod 0700 /opt/midterm
+# Hand-ins run in midterm's sandbox as an unprivileged user: the harness (its sources, its
+# binary behind the /usr/local/bin link) is root's alone.
 ENV CARGO_NET_OFFLINE=true
 WORKDIR /grade
