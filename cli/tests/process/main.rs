@@ -4,6 +4,7 @@
 #[path = "../../../properties/tests/common/schema.rs"]
 mod schema;
 mod faults;
+mod launcher;
 mod serve;
 
 use properties::contract::{Redundancy, Unavailable};
