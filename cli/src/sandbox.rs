@@ -8,7 +8,7 @@
 //! `--no-sandbox` says the hand-ins are trusted.
 
 use clap::{Args, Subcommand};
-use sandbox::{Ids, Launcher, Layer, Limits, Paths, Policy};
+use sandbox::{Bind, Ids, Launcher, Layer, Limits, Paths, Policy};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -99,6 +99,26 @@ pub struct SandboxConfig {
     pub limits: Limits,
     /// Why layers are missing, from the probe (for the report).
     pub missing: Vec<(Layer, String)>,
+}
+
+/// The folders of one sandboxed build.
+#[derive(Clone, Copy, Debug)]
+pub struct BuildPaths<'a> {
+    /// Read only: the runner's crate, the staged hand-in, the contract's sources, the vendored crates.
+    pub read: &'a [&'a Path],
+    /// The build's own target folder (a copy of the class's warm one).
+    pub target: &'a Path,
+    /// HOME, TMPDIR and CARGO_HOME.
+    pub scratch: &'a Path,
+    /// An empty folder where the toolchain is bound if the hand-in's user cannot reach it.
+    pub bind_point: &'a Path,
+}
+
+/// Whether the user `ids` (not the owner, in no group of it) can walk down to `path`: every
+/// folder on the way lets others search it.
+fn reachable(path: &Path, ids: Ids) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    path.ancestors().all(|dir| std::fs::metadata(dir).is_ok_and(|m| m.uid() == ids.uid || m.mode() & 0o001 != 0))
 }
 
 /// `midterm sandbox exec` or `probe` of this executable.
@@ -227,6 +247,55 @@ impl SandboxConfig {
             limits: self.limits,
             user: self.user(slot),
             binds: Vec::new(),
+            require: self.require.clone(),
+        }
+    }
+
+    /// The policy of a Rust hand-in's build: `cargo ARGS` of the toolchain, offline, reading
+    /// and executing the system and the toolchain, reading `read` (the runner, the staged
+    /// hand-in, the contract's sources, the vendored crates), writing only `target` and
+    /// `scratch`. When the grader is root and the toolchain lies where the hand-in's user
+    /// cannot reach it (under `/root`), it is bound read-only on `bind_point`.
+    pub fn build_policy(&self, slot: u32, toolchain: &crate::class::toolchain::Toolchain, args: &[String], build: BuildPaths<'_>) -> Policy {
+        let user = self.user(slot);
+        let (sysroot, binds) = match user {
+            Some(ids) if !reachable(&toolchain.sysroot, ids) => (build.bind_point.to_path_buf(), vec![Bind { source: toolchain.sysroot.clone(), target: build.bind_point.to_path_buf() }]),
+            _ => (toolchain.sysroot.clone(), Vec::new()),
+        };
+        let program_in = |own: &Path, name: &str| if own.starts_with(&toolchain.sysroot) { sysroot.join("bin").join(name) } else { own.to_path_buf() };
+        let (cargo, rustc) = (program_in(&toolchain.cargo, "cargo"), program_in(&toolchain.rustc, "rustc"));
+        let mut paths = Paths::system();
+        for grader in graders() {
+            paths.exclude(&grader);
+        }
+        paths.read_exec.push(sysroot.clone());
+        paths.read.extend(build.read.iter().map(|p| p.to_path_buf()));
+        paths.read_write.extend([build.target.to_path_buf(), build.scratch.to_path_buf()]);
+        let env = [
+            ("PATH".to_string(), format!("{}:/usr/local/bin:/usr/bin:/bin", sysroot.join("bin").display())),
+            ("HOME".to_string(), build.scratch.display().to_string()),
+            ("TMPDIR".to_string(), build.scratch.join("tmp").display().to_string()),
+            ("CARGO_HOME".to_string(), build.scratch.join("cargo").display().to_string()),
+            ("RUSTC".to_string(), rustc.display().to_string()),
+            ("CARGO_NET_OFFLINE".to_string(), "true".to_string()),
+            ("CARGO_TERM_COLOR".to_string(), "never".to_string()),
+            ("LANG".to_string(), "C.UTF-8".to_string()),
+        ]
+        .into_iter()
+        .collect();
+        let mut limits = Limits::build();
+        // The course's file-size limit still bounds what a build script writes at once.
+        limits.file_size_bytes = limits.file_size_bytes.max(self.limits.file_size_bytes);
+        Policy {
+            program: cargo.display().to_string(),
+            args: args.to_vec(),
+            cwd: build.scratch.to_path_buf(),
+            env,
+            paths,
+            scratch: build.scratch.to_path_buf(),
+            limits,
+            user,
+            binds,
             require: self.require.clone(),
         }
     }

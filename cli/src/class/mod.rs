@@ -15,10 +15,12 @@
 
 pub mod gradebook;
 pub mod handin;
+pub mod dependencies;
 pub mod html;
 pub mod rust;
 pub mod stage;
 pub mod student_id;
+pub mod toolchain;
 
 pub use properties::printable::printable;
 
@@ -269,6 +271,12 @@ impl Grader {
             }
         };
         let _ = std::fs::remove_dir_all(&job);
+        let layers = if handin_runs_code(&handin.kind) { self.layers() } else { Vec::new() };
+        let mut results = results;
+        // Which sandbox held, in the results themselves (Gradescope keeps extra_data).
+        if let Some(extra) = results.get_mut("extra_data").and_then(serde_json::Value::as_object_mut) {
+            extra.insert("sandbox".into(), layers.clone().into());
+        }
         write_atomically(&dir.join("results.json"), &serde_json::to_string_pretty(&results).expect("JSON serialises"))?;
         let record = Record {
             id: handin.id.clone(),
@@ -280,7 +288,7 @@ impl Grader {
             build_seconds,
             grade_seconds,
             key,
-            sandbox: if handin_runs_code(&handin.kind) { self.layers() } else { Vec::new() },
+            sandbox: layers,
             notes: staged.notes,
         };
         // An interrupted grading is not kept: the next run grades the hand-in again.

@@ -445,6 +445,9 @@ fn a_hostile_class_gets_nothing_it_did_not_compute_and_changes_nothing() {
         let (with, without) = (json(&common::student(&out, id).join("results.json")), json(&common::student(&alone_out, id).join("results.json")));
         assert_eq!(verdicts(&with), verdicts(&without), "{id} in the hostile class");
     }
+    let layers = json(&common::student(&out, "alice").join("results.json"))["extra_data"]["sandbox"].clone();
+    assert!(layers.as_array().is_some_and(|l| l.iter().any(|x| x == "landlock-files") || l.iter().any(|x| x == "unprivileged-user")), "the results name the layers: {layers}");
+    assert_eq!(json(&common::student(&out, "alice").join("record.json"))["sandbox"], layers, "the record names the same");
     assert_eq!(rows["alice"][3], "18");
     assert_eq!(rows["bob"][3], "76");
     let _ = std::fs::remove_file(target.join("canary.txt"));
