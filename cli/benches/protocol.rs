@@ -9,7 +9,7 @@
 
 use faer::Mat;
 use oracle::dynamics::Robot;
-use oracle::spec::RobotSpec;
+use oracle::spec::{RobotFile, RobotSpec};
 use properties::contract::{Dynamics, Redundancy};
 use properties::process::client::ProcessSubmission;
 use properties::submissions::Oracle;

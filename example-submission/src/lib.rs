@@ -1,11 +1,12 @@
-//! A student's solution of Exercises 1 and 4, written against the harness's contract
-//! traits. `tests/grade.rs` grades it with `properties::grade!`.
+//! A student's solution of Exercises 1 and 4, written against the contract's traits
+//! (`midterm-contract`, which holds no reference implementation). `tests/grade.rs` grades
+//! it with `properties::grade!` (the harness is a dev-dependency).
 
-use properties::contract::{Answer, ClearanceAnswer, Dynamics, EnergyDecrease, Ex2Model, Redundancy, Unavailable};
-use properties::faer::{Col, Mat, MatRef};
-use properties::oracle::chain::{Chain, Joint};
-use properties::oracle::clearance::Obstacle;
-use properties::oracle::dynamics::Robot;
+use midterm_contract::chain::{Chain, Joint};
+use midterm_contract::faer::{Col, Mat, MatRef};
+use midterm_contract::obstacle::Obstacle;
+use midterm_contract::robot::Robot;
+use midterm_contract::{Answer, ClearanceAnswer, Dynamics, EnergyDecrease, Ex2Model, Redundancy, Unavailable};
 
 /// My submission.
 pub struct MySolution;
@@ -19,7 +20,7 @@ fn pinv(j: MatRef<'_, f64>, scale: f64) -> Answer<Mat<f64>> {
     let mut out = Mat::zeros(j.ncols(), j.nrows());
     for k in 0..s.nrows() {
         if s[k] > tol {
-            out += (svd.V().col(k) * svd.U().col(k).transpose()) * properties::faer::Scale(1.0 / s[k]);
+            out += (svd.V().col(k) * svd.U().col(k).transpose()) * midterm_contract::faer::Scale(1.0 / s[k]);
         }
     }
     Ok(out)
@@ -110,7 +111,7 @@ impl Redundancy for MySolution {
 
     fn projected_gradient(&self, j: MatRef<'_, f64>, v: &Col<f64>, alpha: f64, grad: &Col<f64>) -> Answer<Col<f64>> {
         let jp = pinv(j, 0.0)?;
-        let step = grad * properties::faer::Scale(alpha);
+        let step = grad * midterm_contract::faer::Scale(alpha);
         Ok(&step + &jp * (v - j * &step))
     }
 

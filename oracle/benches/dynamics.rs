@@ -39,7 +39,7 @@ use oracle::dynamics::{
     inverse_dynamics, rnea, velocity_terms, Gravity, Robot,
 };
 use oracle::kinematics::jacobian;
-use oracle::spec::RobotSpec;
+use oracle::spec::{RobotFile, RobotSpec};
 use oracle::chain::DhLink;
 use oracle::dynamics::RigidBody;
 use oracle::faer::Mat;

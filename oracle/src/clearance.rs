@@ -23,32 +23,13 @@
 //! The exam scales this gradient by ½ (its `nablaH = 0.5*Jm'*(pm−C)/norm(pm−C)`): that is a
 //! step-size choice of the exercise, applied in [`crate::exam::ex1`], never here.
 
-use crate::chain::{Chain, Joint};
-use crate::error::{ensure_finite, OracleError, Result};
+use crate::chain::{theta_d, Chain, Joint};
+use crate::error::{OracleError, Result};
+/// The obstacle, a type of the contract (`midterm_contract::obstacle`).
+pub use midterm_contract::obstacle::Obstacle;
 use crate::kinematics::{forward_kinematics, jacobian_into, point_jacobian, LinkPoint, Pose};
 use crate::vec3::Vec3;
 use faer::{Col, Mat};
-
-/// A sphere (a circle for planar chains: centre with `z = 0`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Obstacle {
-    /// Centre `C` in the base frame (m).
-    pub center: Vec3<f64>,
-    /// Radius `r ≥ 0` (m).
-    pub radius: f64,
-}
-
-impl Obstacle {
-    /// An obstacle with finite centre and radius; [`OracleError::Physical`] for `r < 0`.
-    pub fn new(center: Vec3<f64>, radius: f64) -> Result<Self> {
-        ensure_finite("obstacle centre", &center.0)?;
-        ensure_finite("obstacle radius", &[radius])?;
-        if radius < 0.0 {
-            return Err(OracleError::Physical { what: "obstacle".into(), why: format!("negative radius {radius}") });
-        }
-        Ok(Obstacle { center, radius })
-    }
-}
 
 /// The closest point of one straight piece of a link's skeleton to the obstacle centre.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -170,7 +151,7 @@ pub fn clearance(chain: &Chain, q: &[f64], obstacle: &Obstacle) -> Result<Cleara
         // listed as a point of its own (for i ≥ 2 it is also the end of link i−1; for i = 1
         // it is nowhere else).
         let link = chain.links()[i - 1];
-        let d = link.theta_d(q[i - 1]).1;
+        let d = theta_d(&link, q[i - 1]).1;
         let knee_is_vertex = link.joint == Joint::Prismatic && d == 0.0;
         if knee_is_vertex {
             let position = frames[i - 1].pos;

@@ -54,7 +54,7 @@ pub fn dh_transform<T: Real>(link: &DhLink, q: T) -> Pose<T> {
 /// [`dh_transform`] with `(sin α, cos α)` given (a chain caches them, `Chain::alpha_trig`).
 #[inline]
 fn dh_transform_with<T: Real>(link: &DhLink, q: T, (sin_alpha, cos_alpha): (f64, f64)) -> Pose<T> {
-    let (theta, d) = link.theta_d(q);
+    let (theta, d) = crate::chain::theta_d(link, q);
     let (st, ct) = sin_cos(theta);
     let (sa, ca) = (T::from(sin_alpha), T::from(cos_alpha));
     let a = T::from(link.a);

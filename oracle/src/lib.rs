@@ -21,6 +21,12 @@
 //! | [`exam`] | the four exercises of the midterm, computed from `fixtures/*.toml` |
 //! | [`scalar`], [`vec3`] | the `f64`/dual-number scalar of the recursions; fixed-size 3-vectors and 3×3 matrices |
 //!
+//! The data types — chains, bodies, robots, obstacles, [`Vec3`](vec3::Vec3), the scalar
+//! trait [`Real`](scalar::Real), the robot schema of [`spec`], [`OracleError`] and the
+//! validation of the data — are those of the grading contract, `midterm-contract` (library
+//! `midterm_contract`, which holds no algorithm), re-exported here at their paths
+//! (`oracle::chain::Chain`, `oracle::dynamics::Robot`, …).
+//!
 //! # Example: Exercise 1 by hand
 //!
 //! The planar 3R arm with unit links at `q₀ = (0, π/2, −π/2)`, the obstacle `C = (0, 2)`,

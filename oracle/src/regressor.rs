@@ -24,6 +24,7 @@
 use crate::chain::Chain;
 use crate::dynamics::link_frame::dh_constants;
 use crate::dynamics::newton_euler::{forward_recursion, joint_effort, link_wrench};
+use crate::dynamics::body::lift;
 use crate::dynamics::InertialParameters;
 use crate::error::{ensure_finite, ensure_len, OracleError, Result};
 use faer::Mat;
@@ -73,7 +74,7 @@ fn regressor_into(
             let mut unit = [0.0; PARAMETERS_PER_LINK];
             unit[k] = 1.0;
             let (mut f, moment) =
-                link_wrench(&InertialParameters::from_vector(&unit).lift(), state);
+                link_wrench(&lift(&InertialParameters::from_vector(&unit)), state);
             let mut n = moment + state.frame.r.cross(f);
             let col = PARAMETERS_PER_LINK * i + k;
             out[(row0 + i, col)] = joint_effort(links[i].joint, state.frame.axis, f, n);

@@ -6,18 +6,12 @@
 //! exact directional derivative along `v` (no finite differences): this is how the oracle
 //! obtains `∂M/∂q_k`, `Ṁ` and the Christoffel symbols.
 
-use num_dual::{Dual64, DualNum};
+use num_dual::Dual64;
 use std::any::Any;
 
-/// A real scalar for the recursions: `f64` or a forward-mode dual number over `f64`.
-pub trait Real: DualNum<Primitive = f64> + Copy + 'static {
-    /// The value (real part) of the scalar.
-    fn value(self) -> f64 {
-        self.re()
-    }
-}
-
-impl<T: DualNum<Primitive = f64> + Copy + 'static> Real for T {}
+/// A real scalar for the recursions: `f64` or a forward-mode dual number over `f64` (the
+/// contract's trait, `midterm_contract::scalar::Real`).
+pub use midterm_contract::scalar::Real;
 
 /// `(sin x, cos x)` of a DH angle (`θ_i`, `α_i`): every kinematic and dynamic recursion
 /// takes its trigonometry from here. The value is the FreeBSD/musl `sincos` of the [`libm`]

@@ -466,6 +466,7 @@ fn no_states_give_no_results() {
 /// the example's robot reads, and a key repeated in one object is an error naming its path.
 #[test]
 fn json_robot_files_reject_duplicate_keys() {
+    use oracle::spec::RobotFile;
     let example: Value = serde_json::from_str(include_str!("../fixtures/eval_example.json")).unwrap();
     let robot = serde_json::to_string_pretty(&example["robot"]).unwrap();
     let dir = std::env::temp_dir().join(format!("oracle-json-robot-{}", std::process::id()));

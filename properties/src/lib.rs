@@ -6,7 +6,9 @@
 //! implementation, [`oracle`] (`midterm-oracle`):
 //!
 //! - [`contract`]: the traits a submission implements (`Redundancy`, `Dynamics`,
-//!   `Ex2Model`, `EnergyDecrease`); every method defaults to "not implemented";
+//!   `Ex2Model`, `EnergyDecrease`); every method defaults to "not implemented". They are
+//!   the package `midterm-contract` (with the robot types and the protocol's server),
+//!   re-exported: a student's crate depends on it, and on the harness as a dev-dependency;
 //! - [`grade!`]: one `#[test]` per check of the contracts (or checks) you select;
 //! - [`mod@grade`]: the checks, the runner (fixed seeds, shrinking inside the hypotheses, time
 //!   budgets), the report and its Gradescope export;
@@ -58,7 +60,7 @@
 //! failure prints the claim, the shrunk robot and state, expected against obtained, and the
 //! seed. `MIDTERM_SEED` pins the seed and `MIDTERM_CASE_SCALE` raises the number of cases.
 //!
-//! Data flows one way: fixtures → oracle → theorems → checks.
+//! Data flows one way: contract → oracle → theorems → checks (fixtures → oracle).
 
 #![deny(missing_docs)]
 

@@ -226,8 +226,7 @@ fn equilibria_in_zero_to_two_pi_pass_as_the_contract_says() {
     let exam = oracle::exam::ex2::Ex2Fixture::exam().unwrap().parameters;
     assert!(Oracle.equilibria(&exam).unwrap().iter().flatten().any(|x| *x < 0.0), "the shift moves some angle");
     assert_eq!(verdict_of("ex2_equilibria_are_complete", Arc::new(Selection::<_, Unselected, Unselected, Selected, Unselected>::new(ZeroToTwoPi))), Verdict::Passed);
-    let contract = include_str!("../src/contract/ex2.rs");
-    assert!(contract.contains("compared modulo 2π") && !contract.contains("(−π, π]²"), "the contract states how equilibria are compared");
+    // That the contract says so is checked where it is written (`midterm-contract`'s ex2.rs).
 }
 
 /// The oracle's dynamics, counting the calls the harness makes to each method.

@@ -160,6 +160,7 @@ fn clearance_matches_the_oracle_planar_and_spatial() {
 // Dynamics.
 
 fn puma() -> (Robot, usize) {
+    use oracle::spec::RobotFile;
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/puma560.toml");
     let (robot, warnings) = oracle::spec::RobotSpec::read(&path).unwrap().robot().unwrap();
     (robot, warnings.len())

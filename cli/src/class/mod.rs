@@ -108,8 +108,8 @@ pub const INVALID: &str = "invalid hand-in";
 /// The harness version a result depends on.
 const HARNESS_VERSION: &str = env!("CARGO_PKG_VERSION");
 
-/// The harness's workspace, where the CLI was built from (its `properties/` and `oracle/`
-/// are what Rust hand-ins are built against).
+/// The harness's workspace, where the CLI was built from (its `contract/` is what Rust
+/// hand-ins are built against).
 pub(crate) fn harness_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }

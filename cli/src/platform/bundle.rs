@@ -30,7 +30,7 @@ impl File {
 }
 
 /// What the workspace's build reads: the root manifest and lock, and these folders.
-const SOURCE_FOLDERS: &[&str] = &["oracle", "properties", "cli", "example-submission", "adapters", "fixtures"];
+const SOURCE_FOLDERS: &[&str] = &["contract", "oracle", "properties", "cli", "example-submission", "adapters", "fixtures"];
 
 /// The harness's sources (see the module's doc), under `prefix` in the bundle.
 pub fn sources(root: &Path, prefix: &str) -> Result<Vec<File>, String> {
@@ -194,7 +194,7 @@ mod tests {
     fn the_sources_hold_what_the_build_reads() {
         let files = sources(&crate::class::harness_root(), "harness/").unwrap();
         let names: Vec<&str> = files.iter().map(|f| f.path.as_str()).collect();
-        for needed in ["harness/Cargo.toml", "harness/Cargo.lock", "harness/cli/src/main.rs", "harness/properties/src/lib.rs", "harness/oracle/Cargo.toml", "harness/adapters/Cargo.toml", "harness/example-submission/Cargo.toml", "harness/fixtures/points.toml", "harness/properties/fixtures/points.toml", "harness/oracle/fixtures/ex1.toml"] {
+        for needed in ["harness/Cargo.toml", "harness/Cargo.lock", "harness/cli/src/main.rs", "harness/properties/src/lib.rs", "harness/contract/Cargo.toml", "harness/contract/src/lib.rs", "harness/oracle/Cargo.toml", "harness/adapters/Cargo.toml", "harness/example-submission/Cargo.toml", "harness/fixtures/points.toml", "harness/properties/fixtures/points.toml", "harness/oracle/fixtures/ex1.toml"] {
             assert!(names.contains(&needed), "{needed} is not in the sources");
         }
         assert!(!names.iter().any(|n| n.contains("/target/") || n.contains("/.git/")), "build output in the sources");

@@ -247,7 +247,8 @@ impl Job {
 }
 
 /// `midterm autograder warm`: the example crate of the harness's sources, as a student
-/// hands it in (depending on `midterm-harness = "0.1"`), built into a runner and graded.
+/// hands it in (depending on `midterm-contract = "0.1"`, with `midterm-harness = "0.1"` as a
+/// dev-dependency), built into a runner and graded.
 /// The runners' target folder is not warmed by building `midterm` itself: the runner's
 /// dependency graph unifies other features (a build of midterm-cli after a runner's
 /// recompiles faer and serde), so a runner must be built once.
@@ -258,7 +259,7 @@ fn warm(options: GradingOptions) -> Result<String, String> {
     let copy = |from: &str, to: &str| std::fs::create_dir_all(krate.join(to).parent().expect("a file in a folder")).and_then(|()| std::fs::copy(example.join(from), krate.join(to)).map(drop)).map_err(|e| format!("cannot copy the example crate from {}: {e}", example.display()));
     copy("src/lib.rs", "src/lib.rs")?;
     copy("tests/grade.rs", "tests/grade.rs")?;
-    let manifest = "[package]\nname = \"example-submission\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\n[dependencies]\nmidterm-harness = \"0.1\"\n";
+    let manifest = "[package]\nname = \"example-submission\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\n[dependencies]\nmidterm-contract = \"0.1\"\n\n[dev-dependencies]\nmidterm-harness = \"0.1\"\n";
     std::fs::write(krate.join("Cargo.toml"), manifest).map_err(|e| format!("cannot write {}: {e}", krate.display()))?;
     let graded = Job::new(options, &dir.join("work")).and_then(|job| {
         let mut handin = handin::read(&krate)?;

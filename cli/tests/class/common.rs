@@ -1,5 +1,6 @@
 //! Hand-ins for the class tests, written into a temporary class folder: the Python example,
-//! the example crate (as a student would hand it in, depending on `midterm-harness = "0.1"`),
+//! the example crate (as a student would hand it in: `midterm-contract = "0.1"`, and
+//! `midterm-harness = "0.1"` as a dev-dependency),
 //! a crate that does not compile, the oracle served by `midterm serve`, a program that hangs
 //! and one that exits at once.
 
@@ -63,7 +64,8 @@ pub fn crashing(class: &Path, id: &str) {
 }
 
 /// The example crate as a hand-in (`grade!(…, only: [Redundancy, EnergyDecrease])`),
-/// depending on the published harness name and version; `edit` changes its `src/lib.rs`.
+/// depending on the published contract (and the harness as a dev-dependency), by name and
+/// version; `edit` changes its `src/lib.rs`.
 pub fn rust_crate(class: &Path, id: &str, edit: impl Fn(String) -> String) {
     let dir = class.join(id);
     std::fs::create_dir_all(dir.join("src")).unwrap();
@@ -71,7 +73,7 @@ pub fn rust_crate(class: &Path, id: &str, edit: impl Fn(String) -> String) {
     let example = workspace().join("example-submission");
     std::fs::write(
         dir.join("Cargo.toml"),
-        "[package]\nname = \"example-submission\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\n[dependencies]\nmidterm-harness = \"0.1\"\n",
+        "[package]\nname = \"example-submission\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\n[dependencies]\nmidterm-contract = \"0.1\"\n\n[dev-dependencies]\nmidterm-harness = \"0.1\"\n",
     )
     .unwrap();
     let lib = std::fs::read_to_string(example.join("src/lib.rs")).unwrap();

@@ -44,7 +44,7 @@
 //! and against a dense 6×6 evaluation of the formula above (`tests/reference_dynamics.rs`).
 
 use super::inertia_matrix::MatrixSink;
-use super::robot::Robot;
+use super::robot::{Robot, RobotConstants};
 use super::world::{
     dot6, halves, join, joint_trig, motion_cross, with_scratch, SpatialInertia, Sv, Sym3,
     WorldFrame,
@@ -117,10 +117,11 @@ pub(crate) fn coriolis_into<T: Real>(
     dq: &[T],
     out: &mut impl MatrixSink<T>,
 ) {
+    let k = robot.constants();
     with_scratch(|w: &mut CoriolisScratch<T>| {
         let n = robot.dof();
         let zero = T::from(0.0);
-        let dh = robot.dh();
+        let dh = &k.dh;
         w.trig.clear();
         w.trig.extend(dh.iter().zip(q).map(|(c, &qi)| joint_trig(c, qi)));
         w.frames.clear();
@@ -133,7 +134,7 @@ pub(crate) fn coriolis_into<T: Real>(
         w.links.clear();
         let mut v: Sv<T> = [zero; 6];
         for (((c, b), pair), &dqi) in
-            dh.iter().zip(robot.body_constants()).zip(w.frames.windows(2)).zip(dq)
+            dh.iter().zip(&k.bodies).zip(w.frames.windows(2)).zip(dq)
         {
             let s = pair[0].joint_motion(c.joint);
             for (vk, sk) in v.iter_mut().zip(s) {

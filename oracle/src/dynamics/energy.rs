@@ -13,7 +13,7 @@
 //! `Ė = q̇ᵀ τ`.
 
 use super::link_frame::LinkFrame;
-use super::robot::Robot;
+use super::robot::{Robot, RobotConstants};
 use crate::chain::Joint;
 use crate::error::Result;
 use crate::kinematics::frames;

@@ -16,7 +16,7 @@
 //! for the sums: about 100 operations per link, against the full force recursion of
 //! Newton–Euler. `tests/reference_dynamics.rs` checks it against `NE(q, 0, 0)`.
 
-use super::robot::Robot;
+use super::robot::{Robot, RobotConstants};
 use super::world::{joint_trig, with_scratch, WorldFrame};
 use crate::chain::Joint;
 use crate::error::Result;
@@ -48,11 +48,12 @@ impl<T> Default for GravityScratch<T> {
 /// `g(q)` (module documentation) on any [`Real`] scalar for the gravity acceleration
 /// `gravity`; `q` must have length `n`.
 pub(crate) fn gravity_unchecked<T: Real>(robot: &Robot, q: &[T], gravity: [f64; 3]) -> Vec<T> {
+    let k = robot.constants();
     with_scratch(|w: &mut GravityScratch<T>| {
         let g0 = Vec3::lift(Vec3(gravity));
         w.links.clear();
         let mut frame = WorldFrame::base();
-        for ((c, b), &qi) in robot.dh().iter().zip(robot.body_constants()).zip(q) {
+        for ((c, b), &qi) in k.dh.iter().zip(&k.bodies).zip(q) {
             let (z, p) = (frame.z, frame.p);
             frame = frame.next(c, joint_trig(c, qi));
             let com = frame.p

@@ -29,7 +29,7 @@
 //! differ from the plain evaluation (other CPUs, dual numbers) by round-off only.
 
 use super::newton_euler::rnea_unchecked;
-use super::robot::Robot;
+use super::robot::{Constants, Robot, RobotConstants};
 use super::world::{
     dot6_with, joint_trig, with_scratch, MulAdd, Rounded, SpatialInertia, Sv, WorldFrame,
 };
@@ -112,13 +112,13 @@ impl MatrixSink<f64> for MatMut<'_, f64> {
 /// symmetric). `q` must have length `n`.
 #[inline(always)]
 fn crba_sweep<T: Real, M: MulAdd>(
-    robot: &Robot,
+    k: &Constants,
     q: &[T],
     w: &mut CrbaScratch<T>,
     out: &mut impl MatrixSink<T>,
 ) {
-    let n = robot.dof();
-    let dh = robot.dh();
+    let dh = &k.dh;
+    let n = dh.len();
     w.trig.clear();
     for (c, &qi) in dh.iter().zip(q) {
         w.trig.push(joint_trig(c, qi));
@@ -126,7 +126,7 @@ fn crba_sweep<T: Real, M: MulAdd>(
     // one forward pass: s_i from frame i−1, then frame i and I_i
     w.links.clear();
     let mut frame = WorldFrame::base();
-    for ((c, b), &t) in dh.iter().zip(robot.body_constants()).zip(&w.trig) {
+    for ((c, b), &t) in dh.iter().zip(&k.bodies).zip(&w.trig) {
         let s = frame.joint_motion_with::<M>(c.joint);
         frame = frame.next_with::<M>(c, t);
         w.links.push(WorldLink { s, inertia: frame.inertia_with::<M>(b) });
@@ -150,7 +150,8 @@ fn crba_sweep<T: Real, M: MulAdd>(
 
 /// `M(q)` on any [`Real`] scalar into `out`, plain arithmetic ([`Rounded`]).
 pub(crate) fn crba_into<T: Real>(robot: &Robot, q: &[T], out: &mut impl MatrixSink<T>) {
-    with_scratch(|w: &mut CrbaScratch<T>| crba_sweep::<T, Rounded>(robot, q, w, out))
+    let k = robot.constants();
+    with_scratch(|w: &mut CrbaScratch<T>| crba_sweep::<T, Rounded>(k, q, w, out))
 }
 
 /// `M(q)` of `f64` into `out`; on a CPU with AVX2 and FMA in a clone compiled for them,
@@ -158,13 +159,14 @@ pub(crate) fn crba_into<T: Real>(robot: &Robot, q: &[T], out: &mut impl MatrixSi
 /// instead of two: the values differ from [`Rounded`] arithmetic by round-off only), as
 /// Pinocchio's `-march=native` build does. Other CPUs run the plain code.
 fn crba_f64(robot: &Robot, q: &[f64], out: &mut impl MatrixSink<f64>) {
+    let k = robot.constants();
     with_scratch(|w: &mut CrbaScratch<f64>| {
         #[cfg(target_arch = "x86_64")]
         if fma_available() {
             // SAFETY: the CPU has the features the clone is compiled for (checked above).
-            return unsafe { crba_fused(robot, q, w, out) };
+            return unsafe { crba_fused(k, q, w, out) };
         }
-        crba_sweep::<f64, Rounded>(robot, q, w, out)
+        crba_sweep::<f64, Rounded>(k, q, w, out)
     })
 }
 
@@ -176,8 +178,8 @@ fn fma_available() -> bool {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn crba_fused(robot: &Robot, q: &[f64], w: &mut CrbaScratch<f64>, out: &mut impl MatrixSink<f64>) {
-    crba_sweep::<f64, Fused>(robot, q, w, out)
+fn crba_fused(k: &Constants, q: &[f64], w: &mut CrbaScratch<f64>, out: &mut impl MatrixSink<f64>) {
+    crba_sweep::<f64, Fused>(k, q, w, out)
 }
 
 /// `M(q)` on any [`Real`] scalar, row-major `n×n`; `q` must have length `n`. On `f64` this
@@ -274,9 +276,9 @@ mod tests {
             let n = 7;
             let (mut plain, mut fused) = (vec![0.0; n * n], vec![0.0; n * n]);
             let mut w = CrbaScratch::default();
-            crba_sweep::<f64, Rounded>(&robot, &q, &mut w, &mut Dense(&mut plain, n));
+            crba_sweep::<f64, Rounded>(robot.constants(), &q, &mut w, &mut Dense(&mut plain, n));
             // SAFETY: `fma_available` holds.
-            unsafe { crba_fused(&robot, &q, &mut w, &mut Dense(&mut fused, n)) };
+            unsafe { crba_fused(robot.constants(), &q, &mut w, &mut Dense(&mut fused, n)) };
             let scale = plain.iter().fold(0.0f64, |a, x| a.max(x.abs()));
             let gap = plain.iter().zip(&fused).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
             assert!(gap <= 64.0 * f64::EPSILON * scale, "fused vs plain: {gap:e} (scale {scale})");

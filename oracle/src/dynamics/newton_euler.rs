@@ -41,9 +41,9 @@
 //! first, [`crate::kinematics::jacobian`]): the torque the motors must deliver to push
 //! with `F_e` while at rest.
 
-use super::body::{InertialParameters, LinkInertia};
+use super::body::{lift, InertialParameters, LinkInertia};
 use super::link_frame::{DhConstants, LinkFrame};
-use super::robot::Robot;
+use super::robot::{Robot, RobotConstants};
 use crate::chain::Joint;
 use crate::error::{ensure_finite, ensure_len, Result};
 use crate::scalar::Real;
@@ -200,7 +200,7 @@ pub(crate) fn backward_recursion<T: Real>(
     let mut child_rot = Mat3::identity();
     for i in (0..motion.len()).rev() {
         let s = &motion[i];
-        let p = parameters[i].lift();
+        let p = lift(&parameters[i]);
         let (force, moment) = if at_rest {
             // ω = ω̇ = 0: F = m a, N = h × a
             (s.acc.scale(p.mass), p.first_moment.cross(s.acc))
@@ -224,9 +224,10 @@ pub(crate) fn rnea_unchecked<T: Real>(
     wrench: Option<&Wrench>,
 ) -> Vec<T> {
     let n = robot.dof();
+    let dh = robot.dh();
     let mut motion = Vec::with_capacity(n);
     let base_rot = forward_recursion(
-        robot.dh(),
+        dh,
         q,
         dq,
         ddq,
@@ -244,7 +245,7 @@ pub(crate) fn rnea_unchecked<T: Real>(
     let mut tau = vec![T::from(0.0); n];
     let at_rest = dq.is_none() && ddq.is_none();
     backward_recursion(
-        robot.dh(),
+        dh,
         robot.inertial_parameters(),
         &motion,
         tip,

@@ -137,10 +137,9 @@ impl Answers {
     }
 }
 
-/// Whether `x` is written in exponent notation: `|x| ≥ 1e6` or `0 < |x| < 1e-4`.
-pub fn exponent_notation(x: f64) -> bool {
-    x.is_finite() && x != 0.0 && !(1e-4..1e6).contains(&x.abs())
-}
+/// Whether `x` is written in exponent notation: `|x| ≥ 1e6` or `0 < |x| < 1e-4` (the
+/// contract's, which the errors' messages use too).
+pub use crate::error::exponent_notation;
 
 /// `x` with 4 decimals, or in exponent notation with 4 significant digits
 /// ([`exponent_notation`]): `0.2155`, `1.000e6`, `-1.500e-7`.

@@ -10,7 +10,7 @@ use super::fixture::{parse_toml, Angle};
 use crate::dynamics::{self, Gravity, Warning, Wrench};
 use crate::error::{ensure_len, OracleError, Result};
 use crate::kinematics::jacobian;
-use crate::spec::RobotSpec;
+use crate::spec::{RobotFile, RobotSpec};
 use faer::{Col, Mat};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};

@@ -1,59 +1,13 @@
 //! Reading fixtures (TOML files in `fixtures/`) with precise errors.
 //!
 //! Angles may be written as numbers (radians) or as strings: `"pi/2"`, `"-pi/2"`,
-//! `"3*pi/4"`, `"2pi"`, `"90deg"`, `"0.25"`.
+//! `"3*pi/4"`, `"2pi"`, `"90deg"`, `"0.25"` ([`Angle`], the contract's).
 
 use crate::error::{OracleError, Result};
-use serde::de::{self, Deserializer};
 use serde::Deserialize;
 use std::path::Path;
 
-/// An angle in radians, parsed from a number or an expression such as `"pi/2"`.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-#[serde(transparent)]
-pub struct Angle(pub f64);
-
-/// Parses `"[-][k][*]pi[/m]"`, `"<x>deg"` or a plain number.
-pub fn parse_angle(s: &str) -> std::result::Result<f64, String> {
-    let t: String = s.chars().filter(|c| !c.is_whitespace()).collect::<String>().to_lowercase();
-    if let Some(deg) = t.strip_suffix("deg") {
-        return deg.parse::<f64>().map(f64::to_radians).map_err(|_| format!("bad angle {s:?}"));
-    }
-    if let Some(pos) = t.find("pi") {
-        let (coef, rest) = (&t[..pos], &t[pos + 2..]);
-        let coef = coef.strip_suffix('*').unwrap_or(coef);
-        let k = match coef {
-            "" | "+" => 1.0,
-            "-" => -1.0,
-            c => c.parse::<f64>().map_err(|_| format!("bad coefficient in angle {s:?}"))?,
-        };
-        let m = match rest {
-            "" => 1.0,
-            r => r
-                .strip_prefix('/')
-                .and_then(|d| d.parse::<f64>().ok())
-                .filter(|d| *d != 0.0)
-                .ok_or_else(|| format!("bad divisor in angle {s:?}"))?,
-        };
-        return Ok(k * std::f64::consts::PI / m);
-    }
-    t.parse::<f64>().map_err(|_| format!("bad angle {s:?}: expected a number, \"pi/2\" or \"90deg\""))
-}
-
-impl<'de> Deserialize<'de> for Angle {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        #[derive(Deserialize)]
-        #[serde(untagged)]
-        enum Raw {
-            Num(f64),
-            Text(String),
-        }
-        match Raw::deserialize(d)? {
-            Raw::Num(x) => Ok(Angle(x)),
-            Raw::Text(s) => parse_angle(&s).map(Angle).map_err(de::Error::custom),
-        }
-    }
-}
+pub use midterm_contract::spec::{parse_angle, Angle};
 
 /// Reads and parses a TOML fixture.
 pub fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {

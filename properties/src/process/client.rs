@@ -38,8 +38,9 @@ use super::{interrupt, reaper};
 /// is never given up.
 pub const UNRESPONSIVE_AFTER: usize = 3;
 
-/// The method of [`ProcessSubmission::probe`]'s request, which is not in the contract.
-pub const PROBE: &str = "harness.probe";
+/// The method of [`ProcessSubmission::probe`]'s request, which is not in the contract (the
+/// contract's constant, `midterm_contract::process::PROBE`).
+pub use midterm_contract::process::PROBE;
 
 /// A line of the child's stdout, as its reader thread hands it over.
 enum Line {

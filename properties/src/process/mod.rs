@@ -4,7 +4,10 @@
 //! Matrices are arrays of rows; robots use the `eval` schema; an unknown method is
 //! "not implemented" (error `-32601`). [`server`] answers with any submission
 //! (`midterm serve` with the oracle); [`client::ProcessSubmission`] grades a child process.
-//! The schema of every request and reply is `fixtures/protocol.schema.json`.
+//! The server, the wire format and [`METHODS`] are the contract's
+//! (`midterm_contract::process`), re-exported here, so a hand-in's runner serves without
+//! linking the harness. The schema of every request and reply is
+//! `fixtures/protocol.schema.json`.
 
 pub mod client;
 pub mod command;
@@ -12,34 +15,5 @@ pub mod command;
 pub mod interrupt;
 #[cfg(unix)]
 pub mod reaper;
-pub mod server;
-pub mod wire;
 
-/// Every method of the protocol, in the order of the contract's traits.
-pub const METHODS: &[&str] = &[
-    "redundancy.end_effector_position",
-    "redundancy.end_effector_jacobian",
-    "redundancy.pseudoinverse",
-    "redundancy.projected_gradient",
-    "redundancy.task_priority",
-    "redundancy.clearance",
-    "dynamics.inverse_dynamics",
-    "dynamics.inertia_matrix",
-    "dynamics.velocity_terms",
-    "dynamics.gravity_terms",
-    "dynamics.factorization",
-    "dynamics.jacobian",
-    "dynamics.energy",
-    "ex2.coefficients",
-    "ex2.regressor",
-    "ex2.inertia_matrix",
-    "ex2.velocity_terms",
-    "ex2.factorization",
-    "ex2.gravity_terms",
-    "ex2.desired_torque",
-    "ex2.equilibria",
-    "ex2.balancing",
-    "ex2.tip_acceleration",
-    "energy.fastest_energy_decrease",
-    "energy.energy_decrease_at_rest",
-];
+pub use midterm_contract::process::{server, wire, METHODS};

@@ -9,29 +9,8 @@
 
 use std::f64::consts::PI;
 
-/// The symbols of Exercise 2 as numbers.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Ex2Parameters {
-    /// `l₁` (m): DH offset `d₁` of link 1 along `z₀`.
-    pub l1: f64,
-    /// `l₂` (m): DH length `a₂` of link 2 along `x₂`.
-    pub l2: f64,
-    /// `g₀` (m/s²): gravity is `(−g₀, 0, 0)` in the base frame (the MATLAB `gv0`).
-    pub g0: f64,
-    /// Mass `m₁` of link 1 (kg).
-    pub m1: f64,
-    /// Mass `m₂` of link 2 (kg).
-    pub m2: f64,
-    /// `¹r_c1`: centre of mass of link 1 in frame 1 (m).
-    pub rc1: [f64; 3],
-    /// `r_c2x` (m): centre of mass of link 2 in frame 2 is `(r_c2x, 0, 0)`.
-    pub rc2x: f64,
-    /// `¹I_c1`: inertia of link 1 about its centre of mass, frame-1 axes (kg·m², symmetric).
-    pub ic1: [[f64; 3]; 3],
-    /// `(I_c2,xx, I_c2,yy, I_c2,zz)`: the diagonal of `²I_c2`, frame-2 axes (kg·m²).
-    pub ic2: [f64; 3],
-}
+/// The symbols of Exercise 2 as numbers (the contract's type).
+pub use midterm_contract::ex2::Ex2Parameters;
 
 /// The dynamic coefficients `a₁ … a₆`.
 pub fn coefficients(p: &Ex2Parameters) -> [f64; 6] {

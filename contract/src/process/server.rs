@@ -1,5 +1,6 @@
 //! The server side: answers JSON-RPC 2.0 requests (one per line) with any submission, so
-//! `midterm serve` exposes the oracle over the protocol.
+//! that a hand-in (a runner calling [`serve`]) or the oracle (`midterm serve`) is graded
+//! over the protocol.
 //!
 //! As the specification (<https://www.jsonrpc.org/specification>) says:
 //! - a line that is not JSON, invalid UTF-8 included, is −32700 (`id: null`);
@@ -15,7 +16,7 @@
 //! A submission's own failure is −32000; its "not implemented" is −32601.
 
 use super::wire::*;
-use crate::contract::{Answer, Ex2Parameters, Submission, Unavailable};
+use crate::{Answer, Ex2Parameters, Submission, Unavailable};
 use serde_json::{json, Value};
 use std::io::{BufRead, Write};
 
@@ -77,7 +78,7 @@ fn dispatch(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>
 
 /// The methods on a `chain` at `q`.
 fn on_chain(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>, String> {
-    use crate::contract::Redundancy;
+    use crate::Redundancy;
     let c = read_chain(&p["chain"])?;
     let q = joints(p, "q", "the chain", c.dof())?;
     Ok(match method {
@@ -111,7 +112,7 @@ fn on_matrices(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Val
 
 /// The methods on a `robot` at `q` (`dynamics.*`, `energy.*`).
 fn on_robot(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>, String> {
-    use crate::contract::Dynamics;
+    use crate::Dynamics;
     let r = read_robot(&p["robot"])?;
     let joints = |name: &str| joints(p, name, "the robot", r.dof());
     let q = joints("q")?;
@@ -131,7 +132,7 @@ fn on_robot(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>
 
 /// The methods on Exercise 2's `parameters` (a 2R robot: `q`, `dq`, `ddq` of 2 numbers).
 fn on_ex2(s: &dyn Submission, method: &str, p: &Value) -> Result<Answer<Value>, String> {
-    use crate::contract::Ex2Model;
+    use crate::Ex2Model;
     let e: Ex2Parameters = get(p, "parameters", |v| serde_json::from_value(v.clone()).map_err(|e| e.to_string()))?;
     let two = |name: &str| numbers::<2>(p, name);
     Ok(match method {

@@ -1,10 +1,12 @@
 //! The wire format of the process protocol: JSON values for the contract's inputs and
 //! outputs (matrices as arrays of rows, robots in the `eval` schema).
 
+use crate::chain::Chain;
+use crate::obstacle::Obstacle;
+use crate::robot::Robot;
+use crate::spec::RobotSpec;
+use crate::vec3::Vec3;
 use faer::{Col, Mat};
-use oracle::chain::Chain;
-use oracle::clearance::Obstacle;
-use oracle::dynamics::Robot;
 use serde_json::{json, Value};
 use std::io::{BufRead, Read};
 
@@ -133,10 +135,10 @@ pub fn read_col(v: &Value) -> Result<Col<f64>, String> {
     Ok(Col::from_fn(x.len(), |i| x[i]))
 }
 
-/// Reads and validates a robot in the `eval` schema (`oracle::spec::RobotSpec`); `Err`
-/// is the oracle's message.
+/// Reads and validates a robot in the `eval` schema ([`RobotSpec::from_json`]); `Err` is
+/// the validation's message.
 pub fn read_robot(v: &Value) -> Result<Robot, String> {
-    let spec = oracle::spec::RobotSpec::from_json("robot", v.clone()).map_err(|e| e.to_string())?;
+    let spec = RobotSpec::from_json("robot", v.clone()).map_err(|e| e.to_string())?;
     spec.robot().map(|(r, _)| r).map_err(|e| e.to_string())
 }
 
@@ -152,7 +154,7 @@ pub fn read_obstacle(v: &Value) -> Result<Obstacle, String> {
         return Err("obstacle.center: expected 3 numbers".into());
     }
     let r = v["radius"].as_f64().ok_or("obstacle.radius: expected a number")?;
-    Obstacle::new(oracle::vec3::Vec3([c[0], c[1], c[2]]), r).map_err(|e| e.to_string())
+    Obstacle::new(Vec3([c[0], c[1], c[2]]), r).map_err(|e| e.to_string())
 }
 
 /// The longest line either side reads, a request or a reply (a 7×7 matrix is about 1 KiB).
@@ -160,8 +162,9 @@ pub const MAX_LINE: usize = 16 << 20;
 
 /// The next line of `reader` without its newline (nor a `\r` before it): `Ok` if it fits in
 /// `cap` bytes, else `Err` with its first `cap` bytes (the rest is left unread); `None` at
-/// end of file. The bytes are not checked to be UTF-8.
-pub(crate) fn capped_line(reader: &mut impl BufRead, cap: usize) -> std::io::Result<Option<Result<Vec<u8>, Vec<u8>>>> {
+/// end of file. The bytes are not checked to be UTF-8. Both sides of the protocol read
+/// their lines with it (the server's requests, the client's replies and stderr).
+pub fn capped_line(reader: &mut impl BufRead, cap: usize) -> std::io::Result<Option<Result<Vec<u8>, Vec<u8>>>> {
     let mut line = Vec::new();
     reader.take(cap as u64).read_until(b'\n', &mut line)?;
     if line.last() == Some(&b'\n') {

@@ -2,14 +2,14 @@
 //! end-effector wrench, the terms of `M(q) q̈ + c(q, q̇) + g(q) = τ`, the factorization `S`,
 //! the Jacobian and the energy.
 //!
-//! Conventions (as in the oracle): DH and frames of `oracle::chain`; gravity is the robot's
+//! Conventions (as in the oracle): DH and frames of [`crate::chain`]; gravity is the robot's
 //! vector in the base frame; the wrench `F_e = (f_e, μ_e)` is the one the end-effector
 //! **exerts on the environment**, base frame, moment about the origin of frame `n`, so that
 //! `NE₀(q, 0, 0; F_e) = Jᵀ F_e`.
 
-use super::{Answer, Unavailable};
+use crate::robot::Robot;
+use crate::{Answer, Unavailable};
 use faer::Mat;
-use oracle::dynamics::Robot;
 
 /// Newton–Euler and the dynamic model of a serial DH robot.
 pub trait Dynamics {
@@ -47,7 +47,7 @@ pub trait Dynamics {
         Err(Unavailable::NotImplemented)
     }
     /// The geometric Jacobian of frame `n` of `robot.chain()` at `q`: 6×n, base frame, linear
-    /// rows first, as [`Redundancy::end_effector_jacobian`](super::Redundancy::end_effector_jacobian).
+    /// rows first, as [`Redundancy::end_effector_jacobian`](crate::Redundancy::end_effector_jacobian).
     fn jacobian(&self, robot: &Robot, q: &[f64]) -> Answer<Mat<f64>> {
         let _ = (robot, q);
         Err(Unavailable::NotImplemented)

@@ -1,9 +1,32 @@
 //! The model of the Exercise-2 robot (2R spatial, DH `(−π/2, 0, l₁, q₁), (0, l₂, 0, q₂)`,
 //! gravity `(−g₀, 0, 0)`), from its symbolic parameters given as numbers.
 
-use super::{Answer, Unavailable};
+use crate::{Answer, Unavailable};
 use faer::Mat;
-pub use oracle::exam::ex2::closed_form::Ex2Parameters;
+
+/// The symbols of Exercise 2 as numbers.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ex2Parameters {
+    /// `l₁` (m): DH offset `d₁` of link 1 along `z₀`.
+    pub l1: f64,
+    /// `l₂` (m): DH length `a₂` of link 2 along `x₂`.
+    pub l2: f64,
+    /// `g₀` (m/s²): gravity is `(−g₀, 0, 0)` in the base frame (the MATLAB `gv0`).
+    pub g0: f64,
+    /// Mass `m₁` of link 1 (kg).
+    pub m1: f64,
+    /// Mass `m₂` of link 2 (kg).
+    pub m2: f64,
+    /// `¹r_c1`: centre of mass of link 1 in frame 1 (m).
+    pub rc1: [f64; 3],
+    /// `r_c2x` (m): centre of mass of link 2 in frame 2 is `(r_c2x, 0, 0)`.
+    pub rc2x: f64,
+    /// `¹I_c1`: inertia of link 1 about its centre of mass, frame-1 axes (kg·m², symmetric).
+    pub ic1: [[f64; 3]; 3],
+    /// `(I_c2,xx, I_c2,yy, I_c2,zz)`: the diagonal of `²I_c2`, frame-2 axes (kg·m²).
+    pub ic2: [f64; 3],
+}
 
 /// Every deliverable of Exercise 2. Vectors have 2 entries and matrices are 2×2 unless
 /// said otherwise; `g(q)` and every torque include gravity `(−g₀, 0, 0)`.
@@ -68,5 +91,16 @@ pub trait Ex2Model {
     fn tip_acceleration(&self, p: &Ex2Parameters, q: [f64; 2], force: [f64; 2]) -> Answer<Vec<f64>> {
         let _ = (p, q, force);
         Err(Unavailable::NotImplemented)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The documentation of `Ex2Model::equilibria` says how angles are compared (modulo 2π,
+    /// any representative), which the harness's checks do.
+    #[test]
+    fn the_contract_states_how_equilibria_are_compared() {
+        let contract = include_str!("ex2.rs");
+        assert!(contract.contains("compared modulo 2π") && !contract.contains(concat!("(−π, π]", "²")), "the contract states how equilibria are compared");
     }
 }

@@ -1,13 +1,14 @@
 //! A submission restricted to the contracts it is graded on, so that a crate implements
 //! only the traits it covers: [`Selection`] answers every trait, forwarding the selected
-//! ones to the submission and "not implemented" for the others. [`crate::grade!`] builds
-//! it from its `only: [...]` list.
+//! ones to the submission and "not implemented" for the others. The harness's
+//! `properties::grade!` builds it from its `only: [...]` list, a runner of the process
+//! protocol ([`crate::process::server::serve`]) from the hand-in's.
 
-use super::{Answer, ClearanceAnswer, Dynamics, EnergyDecrease, Ex2Model, Ex2Parameters, Redundancy};
+use crate::chain::Chain;
+use crate::obstacle::Obstacle;
+use crate::robot::Robot;
+use crate::{Answer, ClearanceAnswer, Dynamics, EnergyDecrease, Ex2Model, Ex2Parameters, Redundancy};
 use faer::{Col, Mat, MatRef};
-use oracle::chain::Chain;
-use oracle::clearance::Obstacle;
-use oracle::dynamics::Robot;
 use std::marker::PhantomData;
 
 /// Marks a contract as graded: its methods are the submission's.

@@ -1,9 +1,9 @@
 //! Redundancy resolution and the planar-arm clearance pipeline (Exercise 1).
 
-use super::{Answer, Unavailable};
+use crate::chain::Chain;
+use crate::obstacle::Obstacle;
+use crate::{Answer, Unavailable};
 use faer::{Col, Mat, MatRef};
-use oracle::chain::Chain;
-use oracle::clearance::Obstacle;
 
 /// Clearance `H`, the closest robot point `P_m` (base frame) and the exact gradient `∇H`.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,7 +1,7 @@
 //! Energy-decreasing torques (Exercise 4).
 
-use super::{Answer, Unavailable};
-use oracle::dynamics::Robot;
+use crate::robot::Robot;
+use crate::{Answer, Unavailable};
 
 /// The torques that make the total energy `E = T + U` decrease fastest under the box
 /// bounds `|τ_i| ≤ T_i` (`bounds`, n entries `≥ 0`). Graded on the Exercise-2 robot (n = 2),
