@@ -32,7 +32,9 @@ pub(crate) trait RobotConstants {
 }
 
 impl RobotConstants for Robot {
-    #[inline]
+    /// Not inlined: the recursions see one call that returns a pointer (the look-up, its
+    /// type check and the first use's construction stay out of their code).
+    #[inline(never)]
     fn constants(&self) -> &Constants {
         self.cached(Constants::new)
     }
