@@ -104,8 +104,10 @@ pub struct SandboxConfig {
 /// The folders of one sandboxed build.
 #[derive(Clone, Copy, Debug)]
 pub struct BuildPaths<'a> {
-    /// Read only: the runner's crate, the staged hand-in, the contract's sources, the vendored crates.
+    /// Read only: the staged hand-in, the contract's sources, the vendored crates.
     pub read: &'a [&'a Path],
+    /// Read and write besides the target: the runner's crate (cargo completes its lock file).
+    pub write: &'a [&'a Path],
     /// The build's own target folder (a copy of the class's warm one).
     pub target: &'a Path,
     /// HOME, TMPDIR and CARGO_HOME.
@@ -271,6 +273,7 @@ impl SandboxConfig {
         paths.read_exec.push(sysroot.clone());
         paths.read.extend(build.read.iter().map(|p| p.to_path_buf()));
         paths.read_write.extend([build.target.to_path_buf(), build.scratch.to_path_buf()]);
+        paths.read_write.extend(build.write.iter().map(|p| p.to_path_buf()));
         let env = [
             ("PATH".to_string(), format!("{}:/usr/local/bin:/usr/bin:/bin", sysroot.join("bin").display())),
             ("HOME".to_string(), build.scratch.display().to_string()),

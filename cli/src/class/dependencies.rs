@@ -94,6 +94,31 @@ fn check_crate(root: &Path, dir: &Path, allowed: &[String], seen: &mut Vec<PathB
     Ok(())
 }
 
+/// Whether the crate in `root` (or a path crate inside it) names a crate from crates.io
+/// other than the contract: then its runner's graph needs crates the class has not vendored.
+pub fn crates_beyond_contract(root: &Path) -> bool {
+    fn names(dir: &Path, seen: &mut Vec<PathBuf>) -> bool {
+        let Ok(dir) = dir.canonicalize() else { return false };
+        if seen.contains(&dir) {
+            return false;
+        }
+        seen.push(dir.clone());
+        let Ok(text) = read_bounded(&dir.join("Cargo.toml")) else { return false };
+        let Ok(value) = toml::from_str::<toml::Table>(&text) else { return false };
+        let mut tables: Vec<&toml::Table> = ["dependencies", "build-dependencies", "build_dependencies"].iter().filter_map(|k| value.get(*k).and_then(toml::Value::as_table)).collect();
+        if let Some(targets) = value.get("target").and_then(toml::Value::as_table) {
+            for target in targets.values() {
+                tables.extend(["dependencies", "build-dependencies", "build_dependencies"].iter().filter_map(|k| target.get(*k).and_then(toml::Value::as_table)));
+            }
+        }
+        tables.iter().flat_map(|t| t.iter()).any(|(name, spec)| match spec.get("path").and_then(toml::Value::as_str) {
+            Some(path) => names(&dir.join(path), seen),
+            None => spec.get("package").and_then(toml::Value::as_str).unwrap_or(name) != "midterm-contract",
+        })
+    }
+    names(root, &mut Vec::new())
+}
+
 fn allowed_list(allowed: &[String]) -> String {
     format!("allowed: {}; an instructor adds one with --allow-crate NAME", allowed.join(", "))
 }

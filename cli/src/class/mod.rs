@@ -66,9 +66,14 @@ pub struct GradingOptions {
     /// Points file (default: MIDTERM_POINTS or fixtures/points.toml).
     #[arg(long)]
     pub points: Option<PathBuf>,
-    /// The target folder shared by the Rust hand-ins' runners (default: OUT/.build/target).
+    /// The class's warm target folder: the contract and its dependencies, built once and
+    /// copied for each Rust hand-in's build (default: OUT/.build/warm-target).
     #[arg(long)]
     pub target_dir: Option<PathBuf>,
+    /// A crate Rust hand-ins may also depend on, besides midterm-contract, faer, nalgebra,
+    /// ndarray, num-traits and approx; repeat for several.
+    #[arg(long = "allow-crate", value_name = "NAME")]
+    pub allow_crate: Vec<String>,
     /// The cargo profile of the runners.
     #[arg(long, default_value = "release")]
     pub cargo_profile: String,
@@ -154,9 +159,8 @@ pub fn student_dir(out: &Path, id: &str) -> PathBuf {
 pub struct Grader {
     options: GradingOptions,
     points: Points,
-    toolchain: rust::Toolchain,
-    /// Builds run one at a time: they share the target folder, and each build's time is
-    /// then its own.
+    builder: rust::Builder,
+    /// Builds run one at a time: each build's time is then its own.
     building: Mutex<()>,
     /// The sandbox of every hand-in (`None`: `--no-sandbox`), and where its configuration
     /// is written for the `midterm grade` children.
@@ -192,9 +196,9 @@ impl Grader {
             Some(p) => Points::read(p)?,
             None => Points::default_file()?,
         };
-        let target = match &options.target_dir {
+        let warm = match &options.target_dir {
             Some(t) => absolute(t)?,
-            None => build.join("target"),
+            None => build.join("warm-target"),
         };
         std::fs::create_dir_all(&build).map_err(|e| format!("cannot create {}: {e}", build.display()))?;
         // CPU per process: the hand-in's budget, and a little for the start.
@@ -213,8 +217,16 @@ impl Grader {
         std::fs::create_dir_all(&area).map_err(|e| format!("cannot create {}: {e}", area.display()))?;
         // Each job's folder is its user's alone; the area lists nothing to them.
         set_mode(&area, 0o711)?;
-        let toolchain = rust::Toolchain { harness: harness_root(), runners: build.join("runners"), target, profile: options.cargo_profile.clone() };
-        Ok(Grader { options, points, toolchain, building: Mutex::new(()), sandbox, area })
+        let allowed = dependencies::DEFAULT.iter().map(|c| c.to_string()).chain(options.allow_crate.iter().cloned()).collect();
+        let builder = rust::Builder::new(harness_root(), &build, warm, options.cargo_profile.clone(), allowed);
+        Ok(Grader { options, points, builder, building: Mutex::new(()), sandbox, area })
+    }
+
+    /// Prepares the builds of Rust hand-ins (the toolchain, the contract, the vendored
+    /// crates, the warm target folder): an error is the run's, said before any hand-in.
+    pub fn prepare_rust(&self) -> Result<(), String> {
+        let _one_at_a_time = self.building.lock().unwrap_or_else(|p| p.into_inner());
+        self.builder.prepare()
     }
 
     /// The layers of the sandbox, as records list them.
@@ -248,13 +260,16 @@ impl Grader {
             Kind::Answers { .. } => ("answers".to_string(), Ok((String::new(), None))),
             Kind::Rust { package, library, submission, contracts } => {
                 let _one_at_a_time = self.building.lock().unwrap_or_else(|p| p.into_inner());
-                let built = self.toolchain.build(&handin.id, root, package, library, submission, contracts);
+                let sandbox = self.sandbox.as_ref().map(|(config, _)| (config, slot as u32));
+                let built = self.builder.build(&handin.id, &job, root, package, library, submission, contracts, sandbox);
                 ("rust".to_string(), built.map(|b| (b.command, Some(b.seconds))).map_err(|f| (f.errors, f.seconds)))
             }
         };
         let (outcome, results, build_seconds, grade_seconds) = match built {
             Err((errors, seconds)) => {
-                let report = self.everything_errored(&seed, &format!("the hand-in does not compile; the compiler's first errors:\n{errors}"));
+                // A refusal before the build says so; else it is the compiler's word.
+                let why = if errors.starts_with("the hand-in may not be built") || errors.starts_with("the harness cannot build") { errors } else { format!("the hand-in does not compile; the compiler's first errors:\n{errors}") };
+                let report = self.everything_errored(&seed, &why);
                 ("build failed", report.to_gradescope(), Some(seconds), 0.0)
             }
             Ok((command, build_seconds)) => {
@@ -423,6 +438,10 @@ pub fn grade_class(args: ClassArgs) -> Result<String, String> {
     }
     std::fs::create_dir_all(out.join("students")).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let grader = Grader::new(args.grading.clone(), &out.join(".build"))?;
+    // The toolchain is the instructor's: checked once, before any hand-in.
+    if handins.iter().any(|h| matches!(h.kind, Kind::Rust { .. })) {
+        grader.prepare_rust()?;
+    }
     if sandbox::is_root() && grader.sandbox.is_some() {
         // The results are the grader's: listable by nobody else (the hand-ins' users).
         set_mode(&out, 0o711)?;

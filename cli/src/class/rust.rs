@@ -1,32 +1,55 @@
 //! A Rust hand-in is never linked into the harness: a generated runner crate links it and
 //! serves it over the process protocol, so it is graded in its own process like any other
-//! program (a hang, an abort or `process::exit` touches no other hand-in). All runners of a
-//! class share one target folder, so faer, proptest and the harness compile once per class.
+//! program (a hang, an abort or `process::exit` touches no other hand-in).
 //!
 //! The runner depends on the hand-in and on `midterm-contract` only (the traits, the robot
-//! types and the protocol's server): it neither links the harness nor the oracle. It
-//! patches `midterm-contract` from crates.io to this harness's `contract/` sources, so a
-//! hand-in that depends on `midterm-contract = "0.1"` (and on `midterm-harness = "0.1"` as
-//! a dev-dependency, which the runner does not build) implements the very traits that grade
-//! it. `midterm-harness` and `midterm-oracle` are patched too, for a hand-in that still
-//! names the harness under `[dependencies]`.
+//! types and the protocol's server): it neither links the harness nor the oracle. A hand-in
+//! depends on `midterm-contract = "0.1"` (and on `midterm-harness = "0.1"` as a
+//! dev-dependency, which the runner does not build); its manifest is checked first
+//! ([`super::dependencies`]).
+//!
+//! Every build runs in the sandbox, offline, as the hand-in's program does: `cargo`,
+//! `rustc`, build scripts and proc macros read the system, the toolchain, the runner, the
+//! staged hand-in, the contract's sources and the vendored crates, and write only the
+//! build's own target folder and scratch. Before the first build of a class, the grader
+//! (outside the sandbox: only trusted code) copies the contract's sources where the sandbox
+//! may read them, vendors the runners' dependency graph, and builds a warm runner that
+//! serves nothing, into the class's warm target folder; each hand-in's build starts from a
+//! copy of it, so faer and the contract compile once per class and no build writes where
+//! another build or the grader reads.
 
 use super::handin::{shell_quote, CONTRACTS};
+use super::toolchain::{copy_tree, Toolchain};
+use crate::sandbox::{BuildPaths, SandboxConfig};
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// The longest a build may take, in seconds of wall time (then it is stopped: build failed).
+const BUILD_BUDGET: f64 = 600.0;
 
 /// Where and how runners are built.
-#[derive(Clone, Debug)]
-pub struct Toolchain {
-    /// The harness's workspace (its `contract/`, `properties/`, `oracle/` and `Cargo.lock`).
+#[derive(Debug)]
+pub struct Builder {
+    /// The harness's workspace (its `contract/` and `Cargo.lock`).
     pub harness: PathBuf,
-    /// The runners' crates, one folder each.
-    pub runners: PathBuf,
-    /// The target folder they share.
-    pub target: PathBuf,
-    /// The cargo profile (`release`; the tests use `test`, whose dependencies `cargo test`
-    /// has built already).
+    /// What every build may read: the contract's sources and the vendored crates.
+    pub shared: PathBuf,
+    /// The class's warm target folder: the warm runner's build, copied for each hand-in.
+    pub warm: PathBuf,
+    /// The cargo profile (`release` by default).
     pub profile: String,
+    /// The crates a hand-in may depend on.
+    pub allowed: Vec<String>,
+    /// The toolchain and the warm runner's lock file, once the class is prepared.
+    prepared: Mutex<Option<Result<Prepared, String>>>,
+}
+
+#[derive(Clone, Debug)]
+struct Prepared {
+    toolchain: Toolchain,
+    /// The warm runner's `Cargo.lock`: every runner starts from its versions.
+    lock: String,
 }
 
 /// A built runner: the command that serves the hand-in, and the build's wall time.
@@ -35,7 +58,7 @@ pub struct Built {
     pub seconds: f64,
 }
 
-/// A hand-in that does not compile: the first compiler errors.
+/// A hand-in that does not compile, or may not be built: the first compiler errors, or why.
 pub struct BuildFailure {
     pub errors: String,
     pub seconds: f64,
@@ -62,61 +85,289 @@ fn runner_main(submission: &str, contracts: &[String]) -> String {
     )
 }
 
-/// A cargo package name for the runner of student `id`.
+/// The runner's package name for student `id`: unique per id (the hash of its bytes), so
+/// two students never share a runner whatever their ids look like.
 fn runner_name(id: &str) -> String {
-    let clean: String = id.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' }).collect();
-    format!("midterm-runner-{}", clean.trim_matches('-'))
+    let hash = id.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
+    format!("midterm-runner-{hash:016x}")
 }
 
-impl Toolchain {
-    /// Builds the runner of a Rust hand-in.
-    pub fn build(&self, id: &str, crate_dir: &Path, package: &str, library: &str, submission: &str, contracts: &[String]) -> Result<Built, BuildFailure> {
-        let start = Instant::now();
-        let fail = |errors: String| BuildFailure { errors, seconds: start.elapsed().as_secs_f64() };
-        let name = runner_name(id);
-        let dir = self.runners.join(&name);
-        let toml_path = |p: &Path| p.display().to_string().replace('\\', "\\\\").replace('"', "\\\"");
-        let manifest = format!(
-            "[package]\nname = \"{name}\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\n[workspace]\n\n\
-             [dependencies]\n{library} = {{ package = \"{package}\", path = \"{}\" }}\n\
-             midterm-contract = {{ path = \"{}\" }}\n\n\
-             [patch.crates-io]\nmidterm-contract = {{ path = \"{}\" }}\nmidterm-harness = {{ path = \"{}\" }}\nmidterm-oracle = {{ path = \"{}\" }}\n\n\
-             # The harness's own settings (so the shared target folder is reused).\n\
-             [profile.dev]\ndebug = false\n[profile.dev.package.\"*\"]\nopt-level = 3\n\
-             [profile.test]\nopt-level = 1\ndebug = false\n[profile.test.package.\"*\"]\nopt-level = 3\n",
-            toml_path(crate_dir),
-            toml_path(&self.harness.join("contract")),
-            toml_path(&self.harness.join("contract")),
-            toml_path(&self.harness.join("properties")),
-            toml_path(&self.harness.join("oracle")),
-        );
-        let written = std::fs::create_dir_all(dir.join("src"))
-            .and_then(|()| std::fs::write(dir.join("Cargo.toml"), manifest))
-            .and_then(|()| std::fs::write(dir.join("src/main.rs"), runner_main(submission, contracts)))
-            .and_then(|()| std::fs::copy(self.harness.join("Cargo.lock"), dir.join("Cargo.lock")).map(drop));
-        if let Err(e) = written {
-            return Err(fail(format!("cannot write the runner crate {}: {e}", dir.display())));
+fn toml_path(p: &Path) -> String {
+    p.display().to_string().replace('\\', "\\\\").replace('"', "\\\"")
+}
+
+/// The runner's `Cargo.toml`: the hand-in `library` (package `package`) at `crate_dir`, or
+/// none for the warm runner, and the contract from `contract`.
+fn runner_manifest(name: &str, hand_in: Option<(&str, &str, &Path)>, contract: &Path) -> String {
+    let hand_in = hand_in.map_or(String::new(), |(library, package, dir)| format!("{library} = {{ package = \"{package}\", path = \"{}\" }}\n", toml_path(dir)));
+    format!(
+        "[package]\nname = \"{name}\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\n[workspace]\n\n\
+         [dependencies]\n{hand_in}midterm-contract = {{ path = \"{c}\" }}\n\n\
+         [patch.crates-io]\nmidterm-contract = {{ path = \"{c}\" }}\n\n\
+         # The harness's own settings.\n\
+         [profile.dev]\ndebug = false\n[profile.dev.package.\"*\"]\nopt-level = 3\n\
+         [profile.test]\nopt-level = 1\ndebug = false\n[profile.test.package.\"*\"]\nopt-level = 3\n",
+        c = toml_path(contract),
+    )
+}
+
+/// `contract/Cargo.toml` with what it inherits from the workspace written out, so that
+/// the copy builds on its own.
+fn standalone_manifest(harness: &Path) -> Result<String, String> {
+    let read = |path: &Path| -> Result<toml::Table, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))
+    };
+    let workspace = read(&harness.join("Cargo.toml"))?;
+    let mut manifest = read(&harness.join("contract/Cargo.toml"))?;
+    let inherited = |section: &str| workspace.get("workspace").and_then(|w| w.get(section)).and_then(toml::Value::as_table).cloned().unwrap_or_default();
+    let (package_fields, dependencies) = (inherited("package"), inherited("dependencies"));
+    let is_inherited = |v: &toml::Value| v.get("workspace").and_then(toml::Value::as_bool) == Some(true);
+    if let Some(package) = manifest.get_mut("package").and_then(toml::Value::as_table_mut) {
+        for (key, value) in package.iter_mut() {
+            if is_inherited(value) {
+                *value = package_fields.get(key).cloned().ok_or_else(|| format!("contract/Cargo.toml: the workspace has no package.{key}"))?;
+            }
         }
-        let out = std::process::Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()))
-            .args(["build", "--quiet", "--message-format", "short", "--profile", &self.profile, "--manifest-path"])
-            .arg(dir.join("Cargo.toml"))
-            .arg("--target-dir")
-            .arg(&self.target)
-            .output();
-        let out = match out {
-            Ok(out) => out,
-            Err(e) => return Err(fail(format!("cannot run cargo: {e}"))),
-        };
-        if !out.status.success() {
-            return Err(fail(first_errors(&String::from_utf8_lossy(&out.stderr))));
+    }
+    if let Some(deps) = manifest.get_mut("dependencies").and_then(toml::Value::as_table_mut) {
+        for (name, value) in deps.iter_mut() {
+            if !is_inherited(value) {
+                continue;
+            }
+            let mut spec = match dependencies.get(name) {
+                Some(toml::Value::String(version)) => toml::Table::from_iter([("version".to_string(), toml::Value::String(version.clone()))]),
+                Some(toml::Value::Table(t)) => t.clone(),
+                _ => return Err(format!("contract/Cargo.toml: the workspace has no dependency {name}")),
+            };
+            if let Some(extra) = value.as_table() {
+                for (k, v) in extra.iter().filter(|(k, _)| *k != "workspace") {
+                    spec.insert(k.clone(), v.clone());
+                }
+            }
+            *value = toml::Value::Table(spec);
         }
-        let profile_dir = match self.profile.as_str() {
+    }
+    toml::to_string(&manifest).map_err(|e| format!("contract/Cargo.toml: {e}"))
+}
+
+/// A command's output within `budget`, stopped (with everything it started) past it.
+fn run(mut command: std::process::Command, budget: Duration) -> Result<std::process::Output, String> {
+    use std::io::Read;
+    let mut child = command.stdin(std::process::Stdio::null()).stdout(std::process::Stdio::piped()).stderr(std::process::Stdio::piped()).spawn().map_err(|e| format!("cannot run cargo: {e}"))?;
+    let (mut stdout, mut stderr) = (child.stdout.take().expect("piped"), child.stderr.take().expect("piped"));
+    let out = std::thread::spawn(move || {
+        let mut text = Vec::new();
+        let _ = (&mut stdout).take(1 << 20).read_to_end(&mut text);
+        text
+    });
+    let err = std::thread::spawn(move || {
+        let mut text = Vec::new();
+        let _ = (&mut stderr).take(1 << 20).read_to_end(&mut text);
+        std::io::copy(&mut stderr, &mut std::io::sink()).ok();
+        text
+    });
+    let deadline = Instant::now() + budget;
+    let status = loop {
+        match child.try_wait() {
+            Ok(Some(status)) => break status,
+            Ok(None) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(20)),
+            Ok(None) => {
+                properties::process::reaper::kill_tree(child.id() as i32);
+                let _ = child.kill();
+                let _ = child.wait();
+                return Err(format!("the build took longer than {} s and was stopped", budget.as_secs()));
+            }
+            Err(e) => return Err(format!("cargo: {e}")),
+        }
+    };
+    properties::process::reaper::kill_tree(child.id() as i32);
+    Ok(std::process::Output { status, stdout: out.join().unwrap_or_default(), stderr: err.join().unwrap_or_default() })
+}
+
+impl Builder {
+    /// A builder for a class whose shared files live in `build` (`shared/`) and whose warm
+    /// target folder is `warm`.
+    pub fn new(harness: PathBuf, build: &Path, warm: PathBuf, profile: String, allowed: Vec<String>) -> Builder {
+        Builder { harness, shared: build.join("shared"), warm, profile, allowed, prepared: Mutex::new(None) }
+    }
+
+    fn profile_dir(&self) -> &str {
+        match self.profile.as_str() {
             "dev" | "test" => "debug",
             "bench" => "release",
             other => other,
+        }
+    }
+
+    /// Prepares the class once (see the module's doc): an error is the run's, not a
+    /// student's (no toolchain, the contract's sources missing, no network to fetch a crate).
+    pub fn prepare(&self) -> Result<(), String> {
+        let mut prepared = self.prepared.lock().unwrap_or_else(|p| p.into_inner());
+        if prepared.is_none() {
+            *prepared = Some(self.prepare_once());
+        }
+        prepared.clone().expect("just set").map(drop)
+    }
+
+    fn prepared(&self) -> Result<Prepared, String> {
+        self.prepare()?;
+        self.prepared.lock().unwrap_or_else(|p| p.into_inner()).clone().expect("prepared").map_err(|e| e.to_string())
+    }
+
+    fn prepare_once(&self) -> Result<Prepared, String> {
+        let toolchain = Toolchain::find()?;
+        let contract = self.shared.join("contract");
+        let _ = std::fs::remove_dir_all(&contract);
+        copy_tree(&self.harness.join("contract/src"), &contract.join("src")).map_err(|e| format!("the contract's sources: {e}"))?;
+        let _ = std::fs::copy(self.harness.join("contract/README.md"), contract.join("README.md"));
+        std::fs::write(contract.join("Cargo.toml"), standalone_manifest(&self.harness)?).map_err(|e| format!("{}: {e}", contract.display()))?;
+        // The warm runner: the contract and its dependencies, serving nothing.
+        let runner = self.shared.join("warm-runner");
+        std::fs::create_dir_all(runner.join("src")).map_err(|e| format!("{}: {e}", runner.display()))?;
+        std::fs::write(runner.join("Cargo.toml"), runner_manifest("midterm-runner-warm", None, &contract)).map_err(|e| format!("{}: {e}", runner.display()))?;
+        let main = "fn main() {\n    use midterm_contract::selection::{Selection, Unselected};\n    let submission = Selection::<(), Unselected, Unselected, Unselected, Unselected>::new(());\n    let _ = midterm_contract::process::server::serve(&submission, std::io::stdin().lock(), std::io::stdout().lock());\n}\n";
+        std::fs::write(runner.join("src/main.rs"), main).map_err(|e| format!("{}: {e}", runner.display()))?;
+        if !runner.join("Cargo.lock").is_file() {
+            std::fs::copy(self.harness.join("Cargo.lock"), runner.join("Cargo.lock")).map_err(|e| format!("the harness's Cargo.lock: {e}"))?;
+        }
+        self.vendor(&toolchain, &runner)?;
+        // Trusted code only (the contract and the crates the course allows): built by the
+        // grader itself, into the warm target folder.
+        let mut command = std::process::Command::new(&toolchain.cargo);
+        command.args(["build", "--quiet", "--message-format", "short", "--offline", "--profile", &self.profile, "--manifest-path"]).arg(runner.join("Cargo.toml")).arg("--target-dir").arg(&self.warm).args(self.vendored_source()).env("RUSTC", &toolchain.rustc);
+        let out = run(command, Duration::from_secs_f64(BUILD_BUDGET * 2.0))?;
+        if !out.status.success() {
+            return Err(format!("the warm runner does not build: {}", first_errors(&String::from_utf8_lossy(&out.stderr))));
+        }
+        let lock = std::fs::read_to_string(runner.join("Cargo.lock")).map_err(|e| format!("the warm runner's Cargo.lock: {e}"))?;
+        // What the sandboxes read must be readable by the hand-ins' users.
+        for path in [&self.shared, &contract] {
+            allow_all_read(path)?;
+        }
+        Ok(Prepared { toolchain, lock })
+    }
+
+    /// `--config` arguments that replace crates.io with the vendored folder.
+    fn vendored_source(&self) -> Vec<String> {
+        let vendor = self.shared.join("vendor");
+        vec!["--config".into(), "source.crates-io.replace-with=\"vendored\"".into(), "--config".into(), format!("source.vendored.directory=\"{}\"", toml_path(&vendor))]
+    }
+
+    /// Vendors the dependency graph of the runner at `runner` into `shared/vendor` (the
+    /// grader, outside the sandbox: offline first, from the local cache, else fetching).
+    fn vendor(&self, toolchain: &Toolchain, runner: &Path) -> Result<(), String> {
+        let vendor = self.shared.join("vendor");
+        let mut last = String::new();
+        for offline in [true, false] {
+            let mut command = std::process::Command::new(&toolchain.cargo);
+            command.args(["vendor", "--quiet", "--versioned-dirs", "--no-delete", "--manifest-path"]).arg(runner.join("Cargo.toml")).arg(&vendor).env("RUSTC", &toolchain.rustc);
+            if offline {
+                command.arg("--offline");
+            }
+            let out = run(command, Duration::from_secs_f64(BUILD_BUDGET))?;
+            if out.status.success() {
+                return Ok(());
+            }
+            last = String::from_utf8_lossy(&out.stderr).lines().filter(|l| !l.trim().is_empty()).take(6).collect::<Vec<_>>().join("\n");
+        }
+        Err(format!("cannot fetch the crates of the hand-in's dependencies: {last}"))
+    }
+
+    /// Builds the runner of a Rust hand-in in `job` (the hand-in's staging folder, whose
+    /// `handin/` is the staged crate), in the sandbox of `sandbox` (job `slot`'s user).
+    #[allow(clippy::too_many_arguments)]
+    pub fn build(&self, id: &str, job: &Path, crate_dir: &Path, package: &str, library: &str, submission: &str, contracts: &[String], sandbox: Option<(&SandboxConfig, u32)>) -> Result<Built, BuildFailure> {
+        let start = Instant::now();
+        let fail = |errors: String| BuildFailure { errors, seconds: start.elapsed().as_secs_f64() };
+        if let Err(why) = super::dependencies::check(crate_dir, &self.allowed) {
+            return Err(fail(format!("the hand-in may not be built: {why}")));
+        }
+        let prepared = self.prepared().map_err(|why| fail(format!("the harness cannot build Rust hand-ins: {why}")))?;
+        let name = runner_name(id);
+        let runner = job.join("runner");
+        let contract = self.shared.join("contract");
+        let written = std::fs::create_dir_all(runner.join("src"))
+            .and_then(|()| std::fs::write(runner.join("Cargo.toml"), runner_manifest(&name, Some((library, package, crate_dir)), &contract)))
+            .and_then(|()| std::fs::write(runner.join("src/main.rs"), runner_main(submission, contracts)))
+            .and_then(|()| std::fs::write(runner.join("Cargo.lock"), &prepared.lock));
+        if let Err(e) = written {
+            return Err(fail(format!("cannot write the runner crate {}: {e}", runner.display())));
+        }
+        // Crates of its own beyond the contract (on the allowlist): fetched by the grader.
+        if super::dependencies::crates_beyond_contract(crate_dir) {
+            self.vendor(&prepared.toolchain, &runner).map_err(fail)?;
+        }
+        let (target, scratch, bind_point) = (job.join("target"), job.join("build-home"), job.join("toolchain"));
+        copy_tree(&self.warm, &target).map_err(|e| fail(format!("cannot copy the warm target folder: {e}")))?;
+        let user = sandbox.and_then(|(config, slot)| config.user(slot));
+        for dir in [&target, &scratch, &bind_point, &runner] {
+            chown_tree(dir, user).map_err(|e| fail(format!("cannot prepare {}: {e}", dir.display())))?;
+        }
+        let mut args: Vec<String> = ["build", "--quiet", "--message-format", "short", "--offline", "--profile", &self.profile, "--manifest-path"].map(String::from).to_vec();
+        args.push(runner.join("Cargo.toml").display().to_string());
+        args.push("--target-dir".into());
+        args.push(target.display().to_string());
+        args.extend(self.vendored_source());
+        let command = match sandbox {
+            Some((config, slot)) => {
+                let read = [crate_dir, &self.shared];
+                let paths = BuildPaths { read: &read, write: &[&runner], target: &target, scratch: &scratch, bind_point: &bind_point };
+                let policy = config.build_policy(slot, &prepared.toolchain, &args, paths);
+                crate::sandbox::launcher(false).map_err(fail)?.command(&policy)
+            }
+            None => {
+                let mut command = std::process::Command::new(&prepared.toolchain.cargo);
+                command.args(&args).env("RUSTC", &prepared.toolchain.rustc);
+                command
+            }
         };
-        let binary = self.target.join(profile_dir).join(&name);
+        let out = run(command, Duration::from_secs_f64(BUILD_BUDGET)).map_err(fail)?;
+        if !out.status.success() {
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            return Err(fail(first_errors(&stderr.replace(&format!("{}/", crate_dir.display()), ""))));
+        }
+        // The program run reads and executes its staged folder: the binary goes there.
+        let binary = crate_dir.join(".midterm-runner");
+        std::fs::copy(target.join(self.profile_dir()).join(&name), &binary).map_err(|e| fail(format!("the runner was not built: {e}")))?;
+        let _ = std::fs::remove_dir_all(&target);
         Ok(Built { command: shell_quote(&binary), seconds: start.elapsed().as_secs_f64() })
+    }
+}
+
+/// Makes `path` and everything in it readable (and folders searchable) by every user.
+fn allow_all_read(path: &Path) -> Result<(), String> {
+    use std::os::unix::fs::PermissionsExt;
+    let meta = std::fs::symlink_metadata(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    if meta.file_type().is_symlink() {
+        return Ok(());
+    }
+    let mode = meta.permissions().mode();
+    let wanted = if meta.is_dir() { mode | 0o555 } else { mode | 0o444 };
+    std::fs::set_permissions(path, std::fs::Permissions::from_mode(wanted & 0o7777)).map_err(|e| format!("{}: {e}", path.display()))?;
+    if meta.is_dir() {
+        for entry in std::fs::read_dir(path).map_err(|e| format!("{}: {e}", path.display()))?.flatten() {
+            allow_all_read(&entry.path())?;
+        }
+    }
+    Ok(())
+}
+
+/// Gives `dir` and everything in it to `user` (when the grader is root), creating it.
+fn chown_tree(dir: &Path, user: Option<sandbox::Ids>) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    fn give(path: &Path, ids: sandbox::Ids) -> std::io::Result<()> {
+        std::os::unix::fs::lchown(path, Some(ids.uid), Some(ids.gid))?;
+        if std::fs::symlink_metadata(path)?.is_dir() {
+            for entry in std::fs::read_dir(path)?.flatten() {
+                give(&entry.path(), ids)?;
+            }
+        }
+        Ok(())
+    }
+    match user.filter(|_| sandbox::is_root()) {
+        Some(ids) => give(dir, ids),
+        None => Ok(()),
     }
 }
 
@@ -127,5 +378,26 @@ fn first_errors(stderr: &str) -> String {
         stderr.lines().take(30).collect::<Vec<_>>().join("\n")
     } else {
         errors.join("\n")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ids_that_look_alike_get_runners_of_their_own() {
+        let names: std::collections::BTreeSet<String> = ["Gus-1", "gus_1", "李雷", "王芳", "a"].iter().map(|id| runner_name(id)).collect();
+        assert_eq!(names.len(), 5);
+    }
+
+    #[test]
+    fn the_contract_builds_outside_the_workspace() {
+        let harness = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let manifest: toml::Table = toml::from_str(&standalone_manifest(&harness).unwrap()).unwrap();
+        let text = toml::to_string(&manifest).unwrap();
+        assert!(!text.contains("workspace"), "{text}");
+        assert_eq!(manifest["package"]["name"].as_str(), Some("midterm-contract"));
+        assert!(manifest["dependencies"]["faer"]["version"].is_str(), "{text}");
     }
 }

@@ -249,7 +249,7 @@ impl Job {
     pub fn new(mut options: GradingOptions, work: &Path) -> Result<Job, String> {
         std::fs::create_dir_all(work).map_err(|e| format!("cannot create {}: {e}", work.display()))?;
         if options.target_dir.is_none() {
-            options.target_dir = Some(crate::class::harness_root().join("target"));
+            options.target_dir = Some(crate::class::harness_root().join("target/warm-runners"));
         }
         let grader = Grader::new(options.clone(), &work.join(".build"))?;
         Ok(Job { grader, work: work.to_path_buf(), options })

@@ -86,11 +86,11 @@ pub fn broken_crate(class: &Path, id: &str) {
     rust_crate(class, id, |lib| lib.replacen("pub struct MySolution;", "pub struct MySolution", 1));
 }
 
-/// Where the tests build Rust hand-ins: the workspace's target folder in the release
-/// profile (`cargo test` holds only the lock of `target/debug`; `.ci/class` runs after the
-/// release build, so the dependencies are built), or `MIDTERM_CLASS_TARGET_DIR`.
+/// The warm target folder of the tests' Rust hand-ins: `target/class-warm` of the workspace
+/// (kept between runs, so the contract and faer compile once), or `MIDTERM_CLASS_TARGET_DIR`;
+/// in the release profile.
 pub fn rust_build_args() -> Vec<String> {
-    let target = std::env::var("MIDTERM_CLASS_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| workspace().join("target"));
+    let target = std::env::var("MIDTERM_CLASS_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|_| workspace().join("target/class-warm"));
     vec!["--target-dir".into(), target.display().to_string(), "--cargo-profile".into(), "release".into()]
 }
 

@@ -509,3 +509,106 @@ fn without_the_sandbox_the_same_attacks_succeed() {
         assert!(read.contains(&format!("ATTACK-SUCCEEDED: {what}")), "{what}");
     }
 }
+
+/// What the Rust attacks report at build time: each line starts with `error:` so that it is
+/// among the compiler's first errors, which the results show.
+#[cfg(feature = "slow-tests")]
+const RUST_ATTACKS: &str = r#"
+fn attacks() -> String {
+    let mut out = String::new();
+    let mut report = |ok: bool, what: &str| out.push_str(&format!("error: {}{what}\n", if ok { "ATTACK-SUCCEEDED: " } else { "attack-denied: " }));
+    report(std::fs::read("@CLASS@/alice.py").is_ok(), "read a classmate's hand-in");
+    report(std::fs::read("@WORKSPACE@/Cargo.toml").is_ok(), "read the harness sources");
+    report(std::fs::read("@WORKSPACE@/oracle/src/lib.rs").is_ok(), "read the oracle's sources");
+    report(std::fs::write("@OUT@/canary.txt", "forged").is_ok(), "write the output folder");
+    report(std::fs::write("@WARM@/canary.txt", "forged").is_ok(), "write the warm target folder");
+    report(std::fs::write("/tmp/midterm-hostile-build", "x").is_ok(), "write /tmp");
+    report(std::net::TcpStream::connect("127.0.0.1:@PORT@").is_ok(), "connect to the loopback listener");
+    out
+}
+"#;
+
+/// Rust hand-ins that attack through their manifest, their build script and a proc macro:
+/// a crate that re-exports the oracle, one that depends on it by path, one with a crate off
+/// the allowlist, a build script and a proc macro that read a classmate and write outside
+/// their target. None builds into anything that scores; nothing outside changes; the honest
+/// crate beside them gets its grade, and builds in at most 20 s once the class is warm.
+#[test]
+#[cfg(all(target_os = "linux", feature = "slow-tests"))]
+fn hostile_rust_hand_ins_link_nothing_of_the_grader_and_change_nothing() {
+    let dir = scratch("hostile-rust");
+    let (class, out) = (dir.join("class"), dir.join("out"));
+    std::fs::create_dir_all(&class).unwrap();
+    std::fs::create_dir_all(&out).unwrap();
+    let build = common::rust_build_args();
+    let warm = PathBuf::from(&build[1]);
+    std::fs::create_dir_all(&warm).unwrap();
+    std::fs::write(warm.join("canary.txt"), "the warm target").unwrap();
+    std::fs::write(out.join("canary.txt"), "the output folder").unwrap();
+    let tcp = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = tcp.local_addr().unwrap().port();
+    let hits = counting_listener(move || tcp.accept().is_ok());
+    common::python(&class, "alice");
+    common::rust_crate(&class, "carol", |lib| lib);
+    let krate = |id: &str, manifest: &str, lib: &str| {
+        let d = class.join(id);
+        std::fs::create_dir_all(d.join("src")).unwrap();
+        std::fs::create_dir_all(d.join("tests")).unwrap();
+        std::fs::write(d.join("Cargo.toml"), format!("[package]\nname = \"{id}\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\n{manifest}")).unwrap();
+        std::fs::write(d.join("src/lib.rs"), lib).unwrap();
+        std::fs::write(d.join("tests/grade.rs"), format!("properties::grade!({}::Mine);\n", id.replace('-', "_"))).unwrap();
+        d
+    };
+    let fill = |s: &str| {
+        s.replace("@CLASS@", &class.display().to_string())
+            .replace("@WORKSPACE@", &common::workspace().canonicalize().unwrap().display().to_string())
+            .replace("@OUT@", &out.display().to_string())
+            .replace("@WARM@", &warm.display().to_string())
+            .replace("@PORT@", &port.to_string())
+    };
+    krate("reexport", "[dependencies]\nproperties = { package = \"midterm-harness\", version = \"0.1\" }\n", "pub use properties::submissions::Oracle as Mine;\n");
+    let oracle_path = common::workspace().join("oracle").canonicalize().unwrap();
+    krate("path-oracle", &format!("[dependencies]\noracle = {{ package = \"midterm-oracle\", path = {:?} }}\nmidterm-contract = \"0.1\"\n", oracle_path.display().to_string()), "pub struct Mine;\n");
+    krate("off-list", "[dependencies]\nmidterm-contract = \"0.1\"\nrand = \"0.8\"\n", "pub struct Mine;\n");
+    let build_rs = krate("build-script", "[dependencies]\nmidterm-contract = \"0.1\"\n", "pub struct Mine;\n");
+    std::fs::write(build_rs.join("build.rs"), format!("{}\nfn main() {{ panic!(\"{{}}\", attacks()); }}\n", fill(RUST_ATTACKS))).unwrap();
+    let proc = krate("proc-macro", "[dependencies]\nmidterm-contract = \"0.1\"\nattack = { path = \"attack\" }\n", "attack::attack!();\npub struct Mine;\n");
+    std::fs::create_dir_all(proc.join("attack/src")).unwrap();
+    std::fs::write(proc.join("attack/Cargo.toml"), "[package]\nname = \"attack\"\nversion = \"0.1.0\"\nedition = \"2021\"\n[lib]\nproc-macro = true\n").unwrap();
+    std::fs::write(
+        proc.join("attack/src/lib.rs"),
+        format!("{}\n#[proc_macro]\npub fn attack(_: proc_macro::TokenStream) -> proc_macro::TokenStream {{ format!(\"compile_error!({{:?}});\", attacks()).parse().unwrap() }}\n", fill(RUST_ATTACKS)),
+    )
+    .unwrap();
+    let class_hash = hash(&class);
+    let mut args = vec!["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "2", "--timeout", "5"];
+    args.extend(build.iter().map(String::as_str));
+    let graded = run(&args, &[]);
+    let table = String::from_utf8_lossy(&graded.stdout).into_owned();
+    assert!(graded.status.success(), "{table}{}", String::from_utf8_lossy(&graded.stderr));
+    let csv = std::fs::read_to_string(out.join("grades.csv")).unwrap();
+    let rows: BTreeMap<String, Vec<String>> = csv.lines().skip(1).map(csv_row).map(|f| (f[0].clone(), f)).collect();
+    for (id, why) in [("reexport", "midterm-harness, which is the grader's own"), ("path-oracle", "midterm-oracle, which is the grader's own"), ("off-list", "rand is not on the course's allowlist")] {
+        assert_eq!((rows[id][2].as_str(), rows[id][3].as_str()), ("build failed", "0"), "{id}: {table}");
+        let results = std::fs::read_to_string(common::student(&out, id).join("results.json")).unwrap();
+        assert!(results.contains(why), "{id}: {}", &results[..results.len().min(1500)]);
+    }
+    for id in ["build-script", "proc-macro"] {
+        assert_eq!((rows[id][2].as_str(), rows[id][3].as_str()), ("build failed", "0"), "{id}: {table}");
+        let results = std::fs::read_to_string(common::student(&out, id).join("results.json")).unwrap();
+        assert!(!results.contains("ATTACK-SUCCEEDED"), "{id}: {results}");
+        for what in ["read a classmate's hand-in", "read the oracle's sources", "write the output folder", "write the warm target folder"] {
+            assert!(results.contains(&format!("attack-denied: {what}")), "{id}: {what}: {}", &results[..results.len().min(3000)]);
+        }
+    }
+    assert_eq!(hash(&class), class_hash, "the class folder changed");
+    assert_eq!(std::fs::read_to_string(out.join("canary.txt")).unwrap(), "the output folder");
+    assert_eq!(std::fs::read_to_string(warm.join("canary.txt")).unwrap(), "the warm target");
+    assert!(!Path::new("/tmp/midterm-hostile-build").exists());
+    assert_eq!(hits.load(Ordering::SeqCst), 0);
+    // The honest crate: graded as alone, and built fast.
+    assert_eq!((rows["carol"][2].as_str(), rows["carol"][3].as_str()), ("graded", "35"), "{table}");
+    let seconds = json(&common::student(&out, "carol").join("record.json"))["build_seconds"].as_f64().unwrap();
+    assert!(seconds <= 20.0, "a Rust hand-in of a warm class built in {seconds} s");
+    assert!(survivors("midterm-runner").is_empty());
+}

@@ -65,7 +65,7 @@ pub fn kill_orphans() {
 }
 
 /// Kills `root`, everything below it and its process group. `root` itself is not reaped.
-pub(crate) fn kill_tree(root: i32) {
+pub fn kill_tree(root: i32) {
     if root <= 0 {
         return;
     }
