@@ -8,7 +8,7 @@
 //! `--no-sandbox` says the hand-ins are trusted.
 
 use clap::{Args, Subcommand};
-use sandbox::{Bind, Ids, Launcher, Layer, Limits, Paths, Policy};
+use sandbox::{Ids, Launcher, Layer, Limits, Paths, Policy};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -112,15 +112,6 @@ pub struct BuildPaths<'a> {
     pub target: &'a Path,
     /// HOME, TMPDIR and CARGO_HOME.
     pub scratch: &'a Path,
-    /// An empty folder where the toolchain is bound if the hand-in's user cannot reach it.
-    pub bind_point: &'a Path,
-}
-
-/// Whether the user `ids` (not the owner, in no group of it) can walk down to `path`: every
-/// folder on the way lets others search it.
-fn reachable(path: &Path, ids: Ids) -> bool {
-    use std::os::unix::fs::MetadataExt;
-    path.ancestors().all(|dir| std::fs::metadata(dir).is_ok_and(|m| m.uid() == ids.uid || m.mode() & 0o001 != 0))
 }
 
 /// `midterm sandbox exec` or `probe` of this executable.
@@ -248,7 +239,7 @@ impl SandboxConfig {
             scratch: scratch.to_path_buf(),
             limits: self.limits,
             user: self.user(slot),
-            binds: Vec::new(),
+            expose: Vec::new(),
             require: self.require.clone(),
         }
     }
@@ -256,16 +247,14 @@ impl SandboxConfig {
     /// The policy of a Rust hand-in's build: `cargo ARGS` of the toolchain, offline, reading
     /// and executing the system and the toolchain, reading `read` (the runner, the staged
     /// hand-in, the contract's sources, the vendored crates), writing only `target` and
-    /// `scratch`. When the grader is root and the toolchain lies where the hand-in's user
-    /// cannot reach it (under `/root`), it is bound read-only on `bind_point`.
+    /// `scratch`. When the grader is root and the toolchain or a read folder lies where the
+    /// hand-in's user cannot reach it (under `/root`), it is exposed at its own path.
     pub fn build_policy(&self, slot: u32, toolchain: &crate::class::toolchain::Toolchain, args: &[String], build: BuildPaths<'_>) -> Policy {
         let user = self.user(slot);
-        let (sysroot, binds) = match user {
-            Some(ids) if !reachable(&toolchain.sysroot, ids) => (build.bind_point.to_path_buf(), vec![Bind { source: toolchain.sysroot.clone(), target: build.bind_point.to_path_buf() }]),
-            _ => (toolchain.sysroot.clone(), Vec::new()),
-        };
-        let program_in = |own: &Path, name: &str| if own.starts_with(&toolchain.sysroot) { sysroot.join("bin").join(name) } else { own.to_path_buf() };
-        let (cargo, rustc) = (program_in(&toolchain.cargo, "cargo"), program_in(&toolchain.rustc, "rustc"));
+        let sysroot = toolchain.sysroot.clone();
+        let (cargo, rustc) = (toolchain.cargo.clone(), toolchain.rustc.clone());
+        // Where the unprivileged user is shut out (a toolchain under /root): exposed as is.
+        let expose: Vec<PathBuf> = std::iter::once(sysroot.clone()).chain(build.read.iter().map(|p| p.to_path_buf())).filter(|p| user.is_some_and(|ids| sandbox::shut_out(p, ids).is_some())).collect();
         let mut paths = Paths::system();
         for grader in graders() {
             paths.exclude(&grader);
@@ -298,7 +287,7 @@ impl SandboxConfig {
             scratch: build.scratch.to_path_buf(),
             limits,
             user,
-            binds,
+            expose,
             require: self.require.clone(),
         }
     }

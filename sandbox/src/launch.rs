@@ -71,16 +71,37 @@ fn io(what: &str) -> impl Fn(rustix::io::Errno) -> String + '_ {
     move |e| format!("{what}: {e}")
 }
 
-/// Binds each folder read-only where the unprivileged user can reach it, in a mount
-/// namespace of the launcher's own (so nothing changes for the rest of the machine).
-fn bind_mounts(policy: &Policy) -> Result<(), String> {
+/// Makes each of `policy.expose` reachable by `ids` at its own path, in a mount namespace
+/// of the launcher's own (nothing changes for the rest of the machine): the outermost folder
+/// that shuts the user out is covered by an empty tmpfs, and the exposed folders, bound
+/// aside first, are bound back read-only at their paths inside it.
+fn expose(policy: &Policy, ids: crate::policy::Ids) -> Result<(), String> {
+    let hidden: Vec<(std::path::PathBuf, std::path::PathBuf)> = policy.expose.iter().filter_map(|p| crate::shut_out(p, ids).map(|cover| (p.clone(), cover))).collect();
+    if hidden.is_empty() {
+        return Ok(());
+    }
     // SAFETY: the launcher is single-threaded, and NEWNS does not unshare file descriptors.
     unsafe { rustix::thread::unshare_unsafe(UnshareFlags::NEWNS) }.map_err(io("unshare(CLONE_NEWNS)"))?;
     rustix::mount::mount_change("/", MountPropagationFlags::PRIVATE | MountPropagationFlags::REC).map_err(io("mount --make-rprivate /"))?;
-    for bind in &policy.binds {
-        rustix::mount::mount_bind_recursive(&bind.source, &bind.target).map_err(|e| format!("bind {} on {}: {e}", bind.source.display(), bind.target.display()))?;
-        rustix::mount::mount_remount(&bind.target, MountFlags::BIND | MountFlags::RDONLY | MountFlags::NOSUID | MountFlags::NODEV, "")
-            .map_err(|e| format!("remount {} read-only: {e}", bind.target.display()))?;
+    // Aside: under the scratch folder's parent, which the user reaches (its job's folder).
+    let aside = policy.scratch.parent().unwrap_or(&policy.scratch).join(".exposed");
+    for (i, (path, _)) in hidden.iter().enumerate() {
+        let spot = aside.join(i.to_string());
+        std::fs::create_dir_all(&spot).map_err(|e| format!("{}: {e}", spot.display()))?;
+        rustix::mount::mount_bind_recursive(path, &spot).map_err(|e| format!("bind {} aside: {e}", path.display()))?;
+    }
+    let mut covers: Vec<&std::path::PathBuf> = hidden.iter().map(|(_, c)| c).collect();
+    covers.sort();
+    covers.dedup();
+    for cover in covers.iter().filter(|c| !covers.iter().any(|o| o != *c && c.starts_with(o))) {
+        rustix::mount::mount("tmpfs", cover.as_path(), "tmpfs", MountFlags::NOSUID | MountFlags::NODEV, c"mode=0755,size=1m").map_err(|e| format!("cover {}: {e}", cover.display()))?;
+    }
+    for (i, (path, _)) in hidden.iter().enumerate() {
+        let spot = aside.join(i.to_string());
+        std::fs::create_dir_all(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        rustix::mount::mount_bind_recursive(&spot, path).map_err(|e| format!("bind {} back: {e}", path.display()))?;
+        rustix::mount::mount_remount(path, MountFlags::BIND | MountFlags::RDONLY | MountFlags::NOSUID | MountFlags::NODEV, "").map_err(|e| format!("remount {} read-only: {e}", path.display()))?;
+        rustix::mount::unmount(&spot, rustix::mount::UnmountFlags::DETACH).map_err(|e| format!("unmount {}: {e}", spot.display()))?;
     }
     Ok(())
 }
@@ -171,7 +192,7 @@ pub fn apply(policy: &Policy, mode: Mode) -> Result<Applied, String> {
         let result = match policy.user {
             _ if !root => Err("the grader is not root: the hand-in runs as the grader's user".to_string()),
             None => Err("no unprivileged user given".to_string()),
-            Some(ids) => (if policy.binds.is_empty() { Ok(()) } else { bind_mounts(policy) }).and_then(|()| drop_privileges(ids)),
+            Some(ids) => expose(policy, ids).and_then(|()| drop_privileges(ids)),
         };
         launch.outcome(Layer::UnprivilegedUser, result)?;
     }

@@ -33,7 +33,7 @@ mod ruleset;
 #[cfg(target_os = "linux")]
 mod seccomp;
 
-pub use policy::{Bind, Ids, Layer, Limits, Paths, Policy};
+pub use policy::{Ids, Layer, Limits, Paths, Policy};
 #[cfg(target_os = "linux")]
 pub use launch::Applied;
 
@@ -139,6 +139,15 @@ pub fn scratch_dir(dir: &std::path::Path, user: Option<Ids>) -> std::io::Result<
         std::os::unix::fs::chown(dir, Some(ids.uid), Some(ids.gid))?;
     }
     Ok(())
+}
+
+/// The outermost folder above `path` (or `path` itself) that the user `ids` may not
+/// search (not its owner, no search bit for others), if any: what [`Policy::expose`] covers.
+pub fn shut_out(path: &std::path::Path, ids: Ids) -> Option<std::path::PathBuf> {
+    use std::os::unix::fs::MetadataExt;
+    let mut ancestors: Vec<&std::path::Path> = path.ancestors().collect();
+    ancestors.reverse();
+    ancestors.into_iter().find(|dir| std::fs::metadata(dir).is_ok_and(|m| m.uid() != ids.uid && m.mode() & 0o001 == 0)).map(|d| d.to_path_buf())
 }
 
 /// Whether this process runs as root (it then drops to an unprivileged user for hand-ins).

@@ -115,18 +115,6 @@ impl Limits {
     }
 }
 
-/// A folder the sandbox sees through a read-only bind mount (made by the launcher as root,
-/// in a private mount namespace): `source`, which the unprivileged user cannot reach (a
-/// toolchain under `/root`), appears at `target`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Bind {
-    /// The folder as the grader sees it.
-    pub source: PathBuf,
-    /// An empty folder the sandbox can reach, where it appears.
-    pub target: PathBuf,
-}
-
 /// Numeric user and group ids.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -206,8 +194,12 @@ pub struct Policy {
     pub limits: Limits,
     /// The unprivileged user it becomes when the launcher runs as root.
     pub user: Option<Ids>,
-    /// Read-only bind mounts (as root only).
-    pub binds: Vec<Bind>,
+    /// Folders the unprivileged user must reach although a folder above them shuts it out
+    /// (a toolchain under `/root`, a class's shared files under a harness folder that is
+    /// root's alone): as root, in a private mount namespace, the shutting folder is covered
+    /// by an empty tmpfs and each of these is bound, read-only, at its own path again, so
+    /// paths stay what the grader sees and nothing else of the covered folder is visible.
+    pub expose: Vec<PathBuf>,
     /// The layers that must all apply, else the launcher exits with status
     /// [`crate::LAUNCH_FAILED`] and starts nothing.
     pub require: Vec<Layer>,

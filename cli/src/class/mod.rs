@@ -218,7 +218,7 @@ impl Grader {
         // Each job's folder is its user's alone; the area lists nothing to them.
         set_mode(&area, 0o711)?;
         let allowed = dependencies::DEFAULT.iter().map(|c| c.to_string()).chain(options.allow_crate.iter().cloned()).collect();
-        let builder = rust::Builder::new(harness_root(), &build, warm, options.cargo_profile.clone(), allowed);
+        let builder = rust::Builder::new(harness_root(), warm, options.cargo_profile.clone(), allowed);
         Ok(Grader { options, points, builder, building: Mutex::new(()), sandbox, area })
     }
 

@@ -148,6 +148,9 @@ fn standalone_manifest(harness: &Path) -> Result<String, String> {
             *value = toml::Value::Table(spec);
         }
     }
+    // A workspace of its own: cargo looks no further up for one (the sandbox may not read
+    // the harness's manifest above it).
+    manifest.insert("workspace".into(), toml::Value::Table(toml::Table::new()));
     toml::to_string(&manifest).map_err(|e| format!("contract/Cargo.toml: {e}"))
 }
 
@@ -186,10 +189,12 @@ fn run(mut command: std::process::Command, budget: Duration) -> Result<std::proc
 }
 
 impl Builder {
-    /// A builder for a class whose shared files live in `build` (`shared/`) and whose warm
-    /// target folder is `warm`.
-    pub fn new(harness: PathBuf, build: &Path, warm: PathBuf, profile: String, allowed: Vec<String>) -> Builder {
-        Builder { harness, shared: build.join("shared"), warm, profile, allowed, prepared: Mutex::new(None) }
+    /// A builder whose warm target folder is `warm`; the files every build reads live
+    /// beside it (`<warm>-shared`), at a path that stays the same from class to class, so the
+    /// warm build of the contract stays fresh.
+    pub fn new(harness: PathBuf, warm: PathBuf, profile: String, allowed: Vec<String>) -> Builder {
+        let shared = warm.with_file_name(format!("{}-shared", warm.file_name().map_or("warm".into(), |n| n.to_string_lossy())));
+        Builder { harness, shared, warm, profile, allowed, prepared: Mutex::new(None) }
     }
 
     fn profile_dir(&self) -> &str {
@@ -215,8 +220,20 @@ impl Builder {
         self.prepared.lock().unwrap_or_else(|p| p.into_inner()).clone().expect("prepared").map_err(|e| e.to_string())
     }
 
+    /// A lock on the warm folder and its shared files, across processes (two classes graded
+    /// at once with one `--target-dir`): exclusive while they are written, shared while
+    /// a build copies them.
+    fn lock(&self, exclusive: bool) -> Result<std::fs::File, String> {
+        std::fs::create_dir_all(&self.shared).map_err(|e| format!("{}: {e}", self.shared.display()))?;
+        let path = self.shared.join(".lock");
+        let file = std::fs::File::options().create(true).truncate(false).write(true).open(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        if exclusive { file.lock() } else { file.lock_shared() }.map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(file)
+    }
+
     fn prepare_once(&self) -> Result<Prepared, String> {
         let toolchain = Toolchain::find()?;
+        let _writing = self.lock(true)?;
         let contract = self.shared.join("contract");
         let _ = std::fs::remove_dir_all(&contract);
         copy_tree(&self.harness.join("contract/src"), &contract.join("src")).map_err(|e| format!("the contract's sources: {e}"))?;
@@ -294,14 +311,19 @@ impl Builder {
         if let Err(e) = written {
             return Err(fail(format!("cannot write the runner crate {}: {e}", runner.display())));
         }
-        // Crates of its own beyond the contract (on the allowlist): fetched by the grader.
+        // Crates of its own beyond the contract (on the allowlist) are fetched by the grader
+        // below, into the shared vendored folder.
+        let (target, scratch) = (job.join("target"), job.join("build-home"));
         if super::dependencies::crates_beyond_contract(crate_dir) {
+            let _writing = self.lock(true).map_err(fail)?;
             self.vendor(&prepared.toolchain, &runner).map_err(fail)?;
         }
-        let (target, scratch, bind_point) = (job.join("target"), job.join("build-home"), job.join("toolchain"));
-        copy_tree(&self.warm, &target).map_err(|e| fail(format!("cannot copy the warm target folder: {e}")))?;
+        {
+            let _reading = self.lock(false).map_err(fail)?;
+            copy_tree(&self.warm, &target).map_err(|e| fail(format!("cannot copy the warm target folder: {e}")))?;
+        }
         let user = sandbox.and_then(|(config, slot)| config.user(slot));
-        for dir in [&target, &scratch, &bind_point, &runner] {
+        for dir in [&target, &scratch, &runner] {
             chown_tree(dir, user).map_err(|e| fail(format!("cannot prepare {}: {e}", dir.display())))?;
         }
         let mut args: Vec<String> = ["build", "--quiet", "--message-format", "short", "--offline", "--profile", &self.profile, "--manifest-path"].map(String::from).to_vec();
@@ -312,7 +334,7 @@ impl Builder {
         let command = match sandbox {
             Some((config, slot)) => {
                 let read = [crate_dir, &self.shared];
-                let paths = BuildPaths { read: &read, write: &[&runner], target: &target, scratch: &scratch, bind_point: &bind_point };
+                let paths = BuildPaths { read: &read, write: &[&runner], target: &target, scratch: &scratch };
                 let policy = config.build_policy(slot, &prepared.toolchain, &args, paths);
                 crate::sandbox::launcher(false).map_err(fail)?.command(&policy)
             }
@@ -396,7 +418,7 @@ mod tests {
         let harness = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let manifest: toml::Table = toml::from_str(&standalone_manifest(&harness).unwrap()).unwrap();
         let text = toml::to_string(&manifest).unwrap();
-        assert!(!text.contains("workspace"), "{text}");
+        assert!(!text.contains(".workspace") && !text.contains("workspace = true"), "{text}");
         assert_eq!(manifest["package"]["name"].as_str(), Some("midterm-contract"));
         assert!(manifest["dependencies"]["faer"]["version"].is_str(), "{text}");
     }

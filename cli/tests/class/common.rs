@@ -86,6 +86,13 @@ pub fn broken_crate(class: &Path, id: &str) {
     rust_crate(class, id, |lib| lib.replacen("pub struct MySolution;", "pub struct MySolution", 1));
 }
 
+/// Held by every test that builds Rust hand-ins: they share the warm target folder, and a
+/// build timed while another one compiles would measure the other.
+pub fn rust_builds() -> std::sync::MutexGuard<'static, ()> {
+    static BUILDS: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    BUILDS.lock().unwrap_or_else(|p| p.into_inner())
+}
+
 /// The warm target folder of the tests' Rust hand-ins: `target/class-warm` of the workspace
 /// (kept between runs, so the contract and faer compile once), or `MIDTERM_CLASS_TARGET_DIR`;
 /// in the release profile.

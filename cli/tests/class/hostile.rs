@@ -536,6 +536,7 @@ fn attacks() -> String {
 #[test]
 #[cfg(all(target_os = "linux", feature = "slow-tests"))]
 fn hostile_rust_hand_ins_link_nothing_of_the_grader_and_change_nothing() {
+    let _builds = common::rust_builds();
     let dir = scratch("hostile-rust");
     let (class, out) = (dir.join("class"), dir.join("out"));
     std::fs::create_dir_all(&class).unwrap();

@@ -237,6 +237,7 @@ fn an_entry_that_is_no_handin_or_a_duplicate_id_is_its_own_outcome() {
 #[test]
 #[cfg(feature = "slow-tests")]
 fn a_mixed_class_with_rust_crates_gets_the_expected_grades() {
+    let _builds = common::rust_builds();
     let dir = scratch("rust");
     let (class, out) = (dir.join("in"), dir.join("out"));
     std::fs::create_dir_all(&class).unwrap();

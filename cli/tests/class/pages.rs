@@ -270,13 +270,13 @@ mod rendered {
         for check in checks {
             assert!(dom.contains(check["check"].as_str().unwrap()), "{} is not on the rendered summary", check["check"]);
         }
-        for record in summary["records"].as_array().unwrap() {
+        for record in summary["records"].as_array().unwrap().iter().filter(|r| r["outcome"] != "invalid hand-in") {
             let id = record["id"].as_str().unwrap();
-            assert!(dom.contains(&format!("href=\"{}/feedback.html\"", url_segment(id))), "no link to {id}'s page");
+            assert!(dom.contains(&format!("href=\"students/{}/feedback.html\"", url_segment(id))), "no link to {id}'s page");
         }
         assert!(dom.contains(&alice_total), "alice's total is not on the rendered summary");
         // The hostile text is text: no element of its own.
-        assert!(!dom.contains("<img") && !dom.contains("<script") && dom.contains("mallory&lt;img src=x onerror=alert(1)&gt; #1"), "the hostile id is not escaped in the rendered summary");
+        assert!(!dom.contains("<img") && !dom.contains("<script") && dom.contains("mallory&lt;img src=x onerror=alert(1)&gt; #1"), "the hostile entry's name is not escaped in the rendered summary");
 
         // A student's page: the total, the failing checks in full with a figure.
         let dom = headless(&["--dump-dom"], &file_url(&out.join("students/alice/feedback.html")), &profile);

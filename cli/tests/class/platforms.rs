@@ -444,6 +444,7 @@ fn prairielearn_hostile_hand_in_reaches_nothing_of_the_grader() {
 #[test]
 #[cfg(feature = "slow-tests")]
 fn gradescope_bundle_grades_rust_hand_ins() {
+    let _builds = common::rust_builds();
     let build = common::rust_build_args();
     let options: Vec<&str> = FAST.iter().copied().chain(build.iter().map(String::as_str)).collect();
     let gs = Gradescope::build("rust", &options);
@@ -474,6 +475,7 @@ fn gradescope_bundle_grades_rust_hand_ins() {
 #[test]
 #[cfg(feature = "slow-tests")]
 fn prairielearn_bundle_grades_rust_hand_ins() {
+    let _builds = common::rust_builds();
     let build = common::rust_build_args();
     let options: Vec<&str> = ["--image", "example/midterm-grader"].into_iter().chain(FAST.iter().copied()).chain(build.iter().map(String::as_str)).collect();
     let pl = PrairieLearn::build("rust", &options);

@@ -21,7 +21,7 @@ fn policy(script: &str, scratch: &Path, user: Option<u32>, require: &[&str]) -> 
         "paths": {"read_exec": ["/usr", "/bin", "/lib", "/lib64"], "read": ["/etc"], "read_write": [scratch]},
         "scratch": scratch,
         "limits": {"memory_bytes": 1u64 << 30, "cpu_seconds": 60, "processes": 64, "file_size_bytes": 1u64 << 26, "open_files": 256, "scratch_bytes": 1u64 << 26},
-        "user": user.map(|id| json!({"uid": id, "gid": id})), "binds": [], "require": require,
+        "user": user.map(|id| json!({"uid": id, "gid": id})), "expose": [], "require": require,
     })
     .to_string()
 }
