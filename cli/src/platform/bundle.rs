@@ -30,7 +30,7 @@ impl File {
 }
 
 /// What the workspace's build reads: the root manifest and lock, and these folders.
-const SOURCE_FOLDERS: &[&str] = &["contract", "oracle", "properties", "cli", "example-submission", "adapters", "fixtures"];
+const SOURCE_FOLDERS: &[&str] = &["contract", "oracle", "properties", "sandbox", "cli", "example-submission", "adapters", "fixtures"];
 
 /// The harness's sources (see the module's doc), under `prefix` in the bundle.
 pub fn sources(root: &Path, prefix: &str) -> Result<Vec<File>, String> {
@@ -182,6 +182,16 @@ pub fn base64(bytes: &[u8]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_sources_hold_every_member_of_the_workspace() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let manifest: toml::Table = toml::from_str(&std::fs::read_to_string(root.join("Cargo.toml")).unwrap()).unwrap();
+        for member in manifest["workspace"]["members"].as_array().unwrap() {
+            let member = member.as_str().unwrap();
+            assert!(SOURCE_FOLDERS.contains(&member), "the bundle would not build: {member} is a member of the workspace but not in SOURCE_FOLDERS");
+        }
+    }
 
     #[test]
     fn base64_is_rfc_4648() {
