@@ -294,8 +294,12 @@ fn hash(path: &Path) -> u64 {
     h
 }
 
-/// The pids of processes whose command line contains `marker`, or that run as a hand-in's
-/// user (60000 and up), other than this test's.
+/// The first user id of this file's classes (the tests of one binary run at once: each
+/// class has users of its own, so that its survivors are its own).
+const UIDS: u32 = 61200;
+
+/// The pids of processes whose command line contains `marker`, or that run as one of this
+/// file's hand-ins' users.
 fn survivors(marker: &str) -> Vec<String> {
     let mut found = Vec::new();
     for entry in std::fs::read_dir("/proc").unwrap().flatten() {
@@ -307,7 +311,7 @@ fn survivors(marker: &str) -> Vec<String> {
         let cmdline = String::from_utf8_lossy(&cmdline).replace('\0', " ");
         let status = std::fs::read_to_string(entry.path().join("status")).unwrap_or_default();
         let uid: u32 = status.lines().find_map(|l| l.strip_prefix("Uid:")).and_then(|l| l.split_whitespace().next()).and_then(|u| u.parse().ok()).unwrap_or(0);
-        if cmdline.contains(marker) || (60000..60100).contains(&uid) {
+        if cmdline.contains(marker) || (UIDS..UIDS + 16).contains(&uid) {
             found.push(format!("{name} (uid {uid}): {cmdline}"));
         }
     }
@@ -328,7 +332,8 @@ fn counting_listener(listener: impl FnMut() -> bool + Send + 'static) -> Arc<Ato
 }
 
 fn grade(class: &Path, out: &Path, points: &Path) -> std::process::Output {
-    run(&["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "2", "--timeout", "5", "--handin-budget", "120", "--points", points.to_str().unwrap()], &[])
+    let uid = UIDS.to_string();
+    run(&["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "2", "--timeout", "5", "--handin-budget", "120", "--points", points.to_str().unwrap(), "--sandbox-uid", &uid], &[])
 }
 
 /// Per check: name, score and status, what a grade is made of.
@@ -582,7 +587,8 @@ fn hostile_rust_hand_ins_link_nothing_of_the_grader_and_change_nothing() {
     )
     .unwrap();
     let class_hash = hash(&class);
-    let mut args = vec!["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "2", "--timeout", "5"];
+    let uid = (UIDS + 8).to_string();
+    let mut args = vec!["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "2", "--timeout", "5", "--sandbox-uid", &uid];
     args.extend(build.iter().map(String::as_str));
     let graded = run(&args, &[]);
     let table = String::from_utf8_lossy(&graded.stdout).into_owned();
