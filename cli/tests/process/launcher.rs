@@ -102,3 +102,49 @@ fn the_check_names_every_layer() {
         assert!(text.lines().any(|l| l.trim_start().starts_with(layer) && (l.contains(" yes ") || l.contains(" no "))), "{layer} missing:\n{text}");
     }
 }
+
+/// Where the machine gives no file isolation at all — no Landlock (here a seccomp filter
+/// makes its system calls fail as on a kernel without it) and a grader that is not root —
+/// `grade-class` refuses to grade, naming `--no-sandbox`; with it, the class is graded.
+#[test]
+#[cfg(all(target_os = "linux", target_arch = "x86_64"))]
+fn without_landlock_or_root_grading_is_refused_unless_no_sandbox() {
+    if !::sandbox::is_root() || !Path::new("/usr/bin/setpriv").exists() {
+        eprintln!("skipped: needs root to become another user, and setpriv");
+        return;
+    }
+    let dir = folder("no-isolation");
+    let class = dir.join("class");
+    std::fs::create_dir_all(&class).unwrap();
+    std::fs::write(class.join("alice.py"), "import sys\nfor line in sys.stdin:\n    pass\n").unwrap();
+    for path in [&dir, &class, &class.join("alice.py")] {
+        std::os::unix::fs::chown(path, Some(61500), Some(61500)).unwrap();
+    }
+    // No Landlock: landlock_create_ruleset (444) fails with ENOSYS, as on an old kernel.
+    let without_landlock = r#"
+import ctypes, os, struct, sys
+libc = ctypes.CDLL(None, use_errno=True)
+prog = b"".join(struct.pack("HBBI", *i) for i in [(0x20, 0, 0, 0), (0x15, 0, 1, 444), (0x06, 0, 0, 0x00050000 | 38), (0x06, 0, 0, 0x7fff0000)])
+buf = ctypes.create_string_buffer(prog)
+class Fprog(ctypes.Structure):
+    _fields_ = [("len", ctypes.c_ushort), ("filter", ctypes.c_void_p)]
+fprog = Fprog(4, ctypes.cast(buf, ctypes.c_void_p))
+assert libc.prctl(38, 1, 0, 0, 0) == 0
+assert libc.prctl(22, 2, ctypes.byref(fprog), 0, 0) == 0, ctypes.get_errno()
+os.execv("/usr/bin/setpriv", ["setpriv", "--reuid=61500", "--regid=61500", "--clear-groups", "--"] + sys.argv[1:])
+"#;
+    let grade = |extra: &[&str]| {
+        let out = dir.join("out");
+        let mut command = Command::new("python3");
+        command.arg("-c").arg(without_landlock).arg(midterm()).args(["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--timeout", "2"]).args(extra).env("MIDTERM_CASE_SCALE", "0.1");
+        command.output().unwrap()
+    };
+    let refused = grade(&[]);
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{err}");
+    assert!(err.contains("no file isolation") && err.contains("--no-sandbox") && err.contains("midterm sandbox check"), "{err}");
+    let trusted = grade(&["--no-sandbox"]);
+    assert!(trusted.status.success(), "{}", String::from_utf8_lossy(&trusted.stderr));
+    assert!(String::from_utf8_lossy(&trusted.stdout).contains("alice"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -9,10 +9,10 @@
 # A source bundle (the default) carries the harness's sources in harness/: this script
 # installs python3, a C toolchain and, unless cargo is already there, Rust with rustup
 # (toolchain {{RUST_TOOLCHAIN}}, minimal profile, in /usr/local/rustup and /usr/local/cargo), then
-# builds `midterm` in release. Its target folder, harness/target, is also where the runners
-# of Rust hand-ins are built: `midterm autograder warm` builds the example crate's runner
-# there, so faer, proptest and the harness compile once, here, and a Rust submission costs
-# only its own crate. Expect the build to take 10 to 20 minutes.
+# builds `midterm` in release. `midterm autograder warm` then grades the example crate as a
+# Rust hand-in, which builds the runners' warm target folder (harness/target/warm-runners:
+# the contract and faer, compiled once, here) and vendors their crates beside it, so a Rust
+# submission's sandboxed, offline build costs only its own crate. Expect the build to take 10 to 20 minutes.
 #
 # A binary bundle (`--binary PATH`) carries a prebuilt `midterm` in bin/: only python3 is
 # installed. It grades programs (Python, any program with a submission.toml) but not Rust

@@ -12,7 +12,8 @@
 # grading the example crate), so only the hand-in's own crate compiles while grading, and
 # offline: grading
 # containers have no network unless info.json enables it ("enableNetworking"), so a hand-in
-# may use the harness's dependencies (faer, proptest, ...) but no other crate.
+# may use the crates vendored when the image is built (the contract and its dependencies,
+# faer among them); another crate of the allowlist would need the network to be fetched.
 FROM {{RUST_IMAGE}}
 RUN apt-get update \
     && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends python3 \
