@@ -48,7 +48,7 @@ impl Seed {
         if id.is_empty() {
             return Err(setting("--seed-from", id, "empty", "any non-empty text, e.g. a student id"));
         }
-        let value = id.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
+        let value = fnv1a_64(id.bytes());
         Ok(Seed { value, from: Some(id.to_string()) })
     }
 
@@ -153,6 +153,12 @@ pub fn expect_failure(cases: u32) -> Config {
         max_shrink_iters: 256,
         ..Config::default()
     }
+}
+
+/// The 64-bit FNV-1a hash of `bytes` (offset basis `0xcbf29ce484222325`, prime
+/// `0x100000001b3`): the seed of a student id, and the harness's other stable keys.
+pub fn fnv1a_64(bytes: impl IntoIterator<Item = u8>) -> u64 {
+    bytes.into_iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
 
 #[cfg(test)]

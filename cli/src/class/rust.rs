@@ -88,7 +88,7 @@ fn runner_main(submission: &str, contracts: &[String]) -> String {
 /// The runner's package name for student `id`: unique per id (the hash of its bytes), so
 /// two students never share a runner whatever their ids look like.
 fn runner_name(id: &str) -> String {
-    let hash = id.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
+    let hash = properties::config::fnv1a_64(id.bytes());
     format!("midterm-runner-{hash:016x}")
 }
 

@@ -52,18 +52,8 @@ pub fn stage(entry: &Path, into: &Path) -> Result<Staged, String> {
         copy.file(entry, &name, &meta, &into.join(&name))?;
     }
     copy.files.sort();
-    let mut hash = 0xcbf2_9ce4_8422_2325_u64;
-    let mut eat = |bytes: &[u8]| {
-        for b in bytes {
-            hash = (hash ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
-        }
-    };
-    for (name, contents) in &copy.files {
-        eat(name.as_bytes());
-        eat(&[0]);
-        eat(contents);
-        eat(&[0]);
-    }
+    let bytes = copy.files.iter().flat_map(|(name, contents)| name.bytes().chain([0]).chain(contents.iter().copied()).chain([0]));
+    let hash = properties::config::fnv1a_64(bytes);
     Ok(Staged { root: into.to_path_buf(), notes: copy.notes, key: format!("{hash:016x}") })
 }
 

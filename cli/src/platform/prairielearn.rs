@@ -77,7 +77,7 @@ pub struct BundleArgs {
 /// A UUID for the question, the same for the same name (a regenerated bundle keeps its
 /// question): two 64-bit FNV-1a hashes, with the version-4 and variant bits set.
 fn uuid(name: &str) -> String {
-    let hash = |salt: u8| name.bytes().chain([salt]).fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
+    let hash = |salt: u8| properties::config::fnv1a_64(name.bytes().chain([salt]));
     let (a, b) = (hash(1), hash(2));
     let (a, b) = ((a & !0xf000) | 0x4000, (b & !(0xc << 60)) | (0x8 << 60));
     let hex = format!("{a:016x}{b:016x}");
