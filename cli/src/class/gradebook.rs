@@ -83,7 +83,7 @@ pub fn csv_field(s: &str) -> String {
 ///
 /// Each entry is a student's record with the results it was graded with (none for an
 /// entry that could not be graded: it has no check results, only its outcome).
-pub fn write(out: &Path, graded: &[(Record, Option<Value>)], wall_seconds: f64) -> Result<(), String> {
+pub fn write(out: &Path, graded: &[(Record, Option<Value>)], wall_seconds: f64, settings: &super::GradingSettings) -> Result<(), String> {
     let mut checks: Vec<&'static str> = properties::grade::registry().iter().map(|c| c.name).collect();
     let records: Vec<Record> = graded.iter().map(|(r, _)| r.clone()).collect();
     let records = &records[..];
@@ -160,10 +160,45 @@ pub fn write(out: &Path, graded: &[(Record, Option<Value>)], wall_seconds: f64) 
         "distribution": distribution,
         "checks": per_check,
         "failure_reasons": reasons,
+        "settings": settings,
         "records": records,
     });
     super::write_atomically(&out.join("summary.json"), &serde_json::to_string_pretty(&summary).expect("JSON serialises"))?;
     super::html::write(out)
+}
+
+/// What changed since the previous grading of the hand-ins graded anew: the settings that
+/// differ (said once), and `regrade.csv` with the old and new outcome and total of every
+/// student whose grade changed (written whenever a hand-in was graded anew). The lines to
+/// add to the run's table.
+pub fn regrade(out: &Path, records: &[Record], previous: &[Record], settings: &super::GradingSettings) -> Result<String, String> {
+    if previous.is_empty() {
+        return Ok(String::new());
+    }
+    let mut changes: Vec<String> = Vec::new();
+    for earlier in previous {
+        for change in settings.changes(&earlier.settings) {
+            if !changes.contains(&change) {
+                changes.push(change);
+            }
+        }
+    }
+    let mut csv = String::from("student,old outcome,old total,new outcome,new total,max\n");
+    let mut changed = 0;
+    for earlier in previous {
+        let Some(now) = records.iter().find(|r| r.id == earlier.id) else { continue };
+        if now.outcome != earlier.outcome || now.score != earlier.score {
+            changed += 1;
+            csv.push_str(&format!("{},{},{},{},{},{}\n", csv_field(&now.id), csv_field(&earlier.outcome), earlier.score, csv_field(&now.outcome), now.score, now.max_score));
+        }
+    }
+    super::write_atomically(&out.join("regrade.csv"), &csv)?;
+    let mut text = String::new();
+    if !changes.is_empty() {
+        text.push_str(&format!("settings changed since the earlier grading: {}\n", changes.join("; ")));
+    }
+    text.push_str(&format!("{} of {} hand-ins graded anew changed grade (regrade.csv)\n", changed, previous.len()));
+    Ok(text)
 }
 
 /// The run as a table: one line per student and the total wall time.

@@ -36,8 +36,10 @@ pub struct Manifest {
 /// How a hand-in is run.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Kind {
-    /// A Rust crate, served over the protocol by a generated runner that links it.
-    Rust { package: String, library: String, submission: String, contracts: Vec<String> },
+    /// A Rust crate, served over the protocol by a generated runner that links it: its
+    /// package and library, the submission expression and its contracts, and the `use`
+    /// declarations of its test file that the expression relies on.
+    Rust { package: String, library: String, submission: String, contracts: Vec<String>, uses: Vec<String> },
     /// A program speaking the protocol: its command line (relative paths mean the hand-in's
     /// folder) and its language.
     Program { command: String, language: String },
@@ -86,6 +88,7 @@ impl Invalid {
             key: String::new(),
             sandbox: Vec::new(),
             notes: vec![self.why.clone()],
+            settings: super::GradingSettings::default(),
         }
     }
 }
@@ -204,50 +207,22 @@ fn rust_kind(dir: &Path, manifest: &Manifest) -> Result<Kind, String> {
     let cargo: CargoToml = read_toml(&dir.join("Cargo.toml"))?;
     let package = cargo.package.ok_or_else(|| format!("{}: Cargo.toml has no [package]", dir.display()))?.name;
     let library = cargo.lib.and_then(|l| l.name).unwrap_or_else(|| package.replace('-', "_"));
-    let (submission, contracts) = match &manifest.rust_type {
-        Some(expr) => (expr.clone(), manifest.contracts.clone().unwrap_or_else(|| CONTRACTS.map(String::from).to_vec())),
-        None => grade_line(dir)?,
+    let (submission, contracts, uses) = match &manifest.rust_type {
+        Some(expr) => (expr.clone(), manifest.contracts.clone().unwrap_or_else(|| CONTRACTS.map(String::from).to_vec()), Vec::new()),
+        None => {
+            let call = super::grade_call::find(dir, &library).map_err(|why| format!("{}: {why}", dir.display()))?;
+            (call.submission, call.contracts, call.uses)
+        }
     };
+    if contracts.is_empty() {
+        return Err(format!("{}: `contracts = []` grades nothing; name the contracts the crate implements", dir.display()));
+    }
     for c in &contracts {
         if !CONTRACTS.contains(&c.as_str()) {
             return Err(format!("{}: no contract is named {c:?}; the contracts are {}", dir.display(), CONTRACTS.join(", ")));
         }
     }
-    Ok(Kind::Rust { package, library, submission, contracts })
-}
-
-/// The submission and contracts of the crate's `grade!(EXPR[, only: [A, B]])` line in
-/// `tests/*.rs`.
-fn grade_line(dir: &Path) -> Result<(String, Vec<String>), String> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir.join("tests")).into_iter().flatten().flatten().map(|e| e.path()).filter(|p| p.extension().is_some_and(|e| e == "rs")).collect();
-    files.sort();
-    for file in files {
-        let text = std::fs::read_to_string(&file).unwrap_or_default();
-        if let Some(found) = parse_grade_call(&text) {
-            return Ok(found);
-        }
-    }
-    Err(format!("{}: no `properties::grade!(…)` line in tests/*.rs, and no `rust_type` in submission.toml", dir.display()))
-}
-
-/// `grade!(EXPR)` or `grade!(EXPR, only: [A, B, …])` in `text` (comments are not read).
-pub fn parse_grade_call(text: &str) -> Option<(String, Vec<String>)> {
-    for line in text.lines() {
-        let code = line.split("//").next().unwrap_or_default();
-        let Some(start) = code.find("grade!(") else { continue };
-        let args = &code[start + "grade!(".len()..];
-        let args = &args[..args.rfind(')')?];
-        let (expr, only) = match args.find(", only:") {
-            Some(i) => (&args[..i], Some(&args[i + ", only:".len()..])),
-            None => (args, None),
-        };
-        let contracts = match only {
-            Some(list) => list.trim().trim_start_matches('[').split(']').next()?.split(',').map(|c| c.trim().to_string()).filter(|c| !c.is_empty()).collect(),
-            None => CONTRACTS.map(String::from).to_vec(),
-        };
-        return Some((expr.trim().to_string(), contracts));
-    }
-    None
+    Ok(Kind::Rust { package, library, submission, contracts, uses })
 }
 
 /// `path` quoted for `sh -c`.
@@ -259,12 +234,4 @@ pub fn shell_quote(path: &Path) -> String {
 mod tests {
     use super::*;
 
-    #[test]
-    fn the_grade_line_gives_the_submission_and_its_contracts() {
-        let text = "//! doc\nproperties::grade!(my_crate::MySolution, only: [Redundancy, EnergyDecrease]);\n";
-        assert_eq!(parse_grade_call(text), Some(("my_crate::MySolution".into(), vec!["Redundancy".into(), "EnergyDecrease".into()])));
-        let all = parse_grade_call("properties::grade!(x::Y);").unwrap();
-        assert_eq!(all.1.len(), 4);
-        assert_eq!(parse_grade_call("// properties::grade!(x::Y);"), None);
-    }
 }

@@ -406,6 +406,21 @@ fn summary_page(summary: &Value, records: &[Value]) -> String {
     );
     let reasons_link = if reasons.is_empty() { "" } else { " · <a href=\"#reasons\">failure reasons</a>" };
     let _ = writeln!(body, "<p class=\"note\">{}</p>", escape(&sandbox_line(records)));
+    let settings = &summary["settings"];
+    if settings.is_object() {
+        let _ = writeln!(
+            body,
+            "<p class=\"note\">Graded with: harness {}, points {} (hash {}), case scale {}, tolerance factor {}, timeout {} s, hand-in budget {} s, cargo profile {}.</p>",
+            escape(str_of(settings, "harness")),
+            escape(str_of(settings, "points")),
+            escape(str_of(settings, "points_hash")),
+            settings["case_scale"],
+            settings["tolerance"],
+            settings["timeout"],
+            settings["handin_budget"],
+            escape(str_of(settings, "cargo_profile"))
+        );
+    }
     let _ = writeln!(body, "<p class=\"muted\"><a href=\"#distribution\">score distribution</a> · <a href=\"#pass-rates\">pass rate per check</a> · <a href=\"#students\">students</a>{reasons_link}</p>");
     body.push_str("<h2 id=\"distribution\">Score distribution</h2>\n<p class=\"note\">Students per tenth of the maximum score.</p>\n");
     body.push_str(&histogram(summary["distribution"].as_array().map_or(&[], Vec::as_slice)));

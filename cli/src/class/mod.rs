@@ -13,6 +13,7 @@
 //! [`gradebook`] then writes `grades.csv`, `summary.json` and `summary.html` for the class,
 //! and a feedback page per student ([`html`]).
 
+pub mod grade_call;
 pub mod gradebook;
 pub mod handin;
 pub mod dependencies;
@@ -122,10 +123,50 @@ pub struct Record {
     /// why it could not be graded.
     #[serde(default)]
     pub notes: Vec<String>,
+    /// The settings it was graded with.
+    #[serde(default)]
+    pub settings: GradingSettings,
 }
 
 /// The outcome of an entry that is not a hand-in that can be graded (its id, its kind).
 pub const INVALID: &str = "invalid hand-in";
+
+/// Everything besides a hand-in's files and seed that can change its grade: part of its
+/// key (a rerun with other settings grades again), and stated in its record, its
+/// `results.json` and on the summary page.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct GradingSettings {
+    /// The harness version.
+    pub harness: String,
+    /// The points file (its path, or `fixtures/points.toml`), and a hash of its text.
+    pub points: String,
+    pub points_hash: String,
+    /// `MIDTERM_CASE_SCALE` and `MIDTERM_TOLERANCE`, as in force (1 when unset).
+    pub case_scale: f64,
+    pub tolerance: f64,
+    /// `--timeout` and `--handin-budget`, seconds.
+    pub timeout: f64,
+    pub handin_budget: f64,
+    /// The sandbox's options (`--no-sandbox` and the limits).
+    pub sandbox: String,
+    /// Rust hand-ins: the cargo profile and the extra crates allowed.
+    pub cargo_profile: String,
+    pub allow_crate: Vec<String>,
+}
+
+impl GradingSettings {
+    /// The settings that differ from `earlier`'s, each as `name: old → new`.
+    pub fn changes(&self, earlier: &GradingSettings) -> Vec<String> {
+        let (now, then) = (serde_json::to_value(self).expect("settings serialise"), serde_json::to_value(earlier).expect("settings serialise"));
+        let (Some(now), Some(then)) = (now.as_object(), then.as_object()) else { return Vec::new() };
+        now.iter().filter(|(k, v)| then.get(*k) != Some(v)).map(|(k, v)| format!("{k}: {} → {v}", then.get(k).map_or("(none)".to_string(), |t| t.to_string()))).collect()
+    }
+
+    /// A short hash of all of them, for the key.
+    fn hash(&self) -> String {
+        format!("{:016x}", properties::config::fnv1a_64(serde_json::to_string(self).expect("settings serialise").bytes()))
+    }
+}
 
 /// The harness version a result depends on.
 const HARNESS_VERSION: &str = env!("CARGO_PKG_VERSION");
@@ -168,6 +209,8 @@ pub struct Grader {
     /// The staging area: one folder per job, each holding the staged copy of the hand-in
     /// that job grades (removed with the grader).
     area: PathBuf,
+    /// The settings of every grade of this run.
+    pub settings: GradingSettings,
 }
 
 impl Drop for Grader {
@@ -178,6 +221,16 @@ impl Drop for Grader {
 
 /// A hand-in's graded results, before they are written.
 type Graded = (&'static str, serde_json::Value);
+
+/// A hand-in graded, with its record from the previous run when it was graded anew.
+pub struct Regraded {
+    /// Its record.
+    pub record: Record,
+    /// Its results (Gradescope's format).
+    pub results: serde_json::Value,
+    /// The record of the previous run, if this one graded it again.
+    pub previous: Option<Record>,
+}
 
 impl Grader {
     /// A grader whose Rust runners are written under `build` (and built into
@@ -195,6 +248,23 @@ impl Grader {
         let points = match &options.points {
             Some(p) => Points::read(p)?,
             None => Points::default_file()?,
+        };
+        let points_text = match &options.points {
+            Some(p) => std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()))?,
+            None => include_bytes!("../../../fixtures/points.toml").to_vec(),
+        };
+        let factor = |r: Result<f64, properties::error::HarnessError>| r.map_err(|e| e.to_string());
+        let settings = GradingSettings {
+            harness: HARNESS_VERSION.to_string(),
+            points: options.points.as_ref().map_or("fixtures/points.toml".to_string(), |p| p.display().to_string()),
+            points_hash: format!("{:016x}", properties::config::fnv1a_64(points_text)),
+            case_scale: factor(properties::config::case_scale())?,
+            tolerance: factor(properties::config::tolerance_factor())?,
+            timeout: options.timeout,
+            handin_budget: options.handin_budget,
+            sandbox: format!("{:?}", options.sandbox),
+            cargo_profile: options.cargo_profile.clone(),
+            allow_crate: options.allow_crate.clone(),
         };
         let warm = match &options.target_dir {
             Some(t) => absolute(t)?,
@@ -219,7 +289,7 @@ impl Grader {
         set_mode(&area, 0o711)?;
         let allowed = dependencies::DEFAULT.iter().map(|c| c.to_string()).chain(options.allow_crate.iter().cloned()).collect();
         let builder = rust::Builder::new(harness_root(), warm, options.cargo_profile.clone(), allowed);
-        Ok(Grader { options, points, builder, building: Mutex::new(()), sandbox, area })
+        Ok(Grader { options, points, builder, building: Mutex::new(()), sandbox, area, settings })
     }
 
     /// Prepares the builds of Rust hand-ins (the toolchain, the contract, the vendored
@@ -238,6 +308,16 @@ impl Grader {
     /// or reuses the results there if its key is unchanged and not `force`. `slot` is the
     /// job grading it (its staging folder and, as root, its user).
     pub fn grade(&self, handin: &Handin, dir: &Path, force: bool, slot: usize) -> Result<(Record, serde_json::Value), String> {
+        self.grade_again(handin, dir, force, slot).map(|g| (g.record, g.results))
+    }
+
+    /// [`Grader::grade`], with the record of the previous grading in `dir`, if any: what a
+    /// regrade compares with.
+    pub fn grade_again(&self, handin: &Handin, dir: &Path, force: bool, slot: usize) -> Result<Regraded, String> {
+        let previous: Option<(Record, serde_json::Value)> = std::fs::read_to_string(dir.join("record.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<Record>(&t).ok())
+            .and_then(|r| gradebook::read_results(&dir.join("results.json")).ok().map(|v| (r, v)));
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         if sandbox::is_root() {
             set_mode(dir, 0o700)?;
@@ -248,20 +328,20 @@ impl Grader {
         let user = self.sandbox.as_ref().and_then(|(c, _)| c.user(slot as u32));
         sandbox::scratch_dir(&job, user).map_err(|e| format!("cannot create {}: {e}", job.display()))?;
         let staged = stage::stage(&handin.entry, &job.join("handin"))?;
-        let key = format!("{}-{HARNESS_VERSION}-{}", staged.key, seed.value);
+        let key = format!("{}-{}-{}", staged.key, self.settings.hash(), seed.value);
         if !force {
             if let Some((record, results)) = cached(dir, &key) {
-                return Ok((Record { outcome: "cached".into(), ..record }, results));
+                return Ok(Regraded { record: Record { outcome: "cached".into(), ..record }, results, previous: None });
             }
         }
         let root = &staged.root;
         let (language, built) = match &handin.kind {
             Kind::Program { command, language } => (language.clone(), Ok((command.clone(), None))),
             Kind::Answers { .. } => ("answers".to_string(), Ok((String::new(), None))),
-            Kind::Rust { package, library, submission, contracts } => {
+            kind @ Kind::Rust { .. } => {
                 let _one_at_a_time = self.building.lock().unwrap_or_else(|p| p.into_inner());
                 let sandbox = self.sandbox.as_ref().map(|(config, _)| (config, slot as u32));
-                let built = self.builder.build(&handin.id, &job, root, package, library, submission, contracts, sandbox);
+                let built = self.builder.build(&handin.id, &job, root, kind, sandbox);
                 ("rust".to_string(), built.map(|b| (b.command, Some(b.seconds))).map_err(|f| (f.errors, f.seconds)))
             }
         };
@@ -286,11 +366,23 @@ impl Grader {
             }
         };
         let _ = std::fs::remove_dir_all(&job);
+        // The harness failing is no reason to lose a grade the student has: the earlier one
+        // is kept (and said), and the next run tries again.
+        if outcome == "harness error" {
+            if let Some((mut earlier, earlier_results)) = previous.clone().filter(|(r, _)| !["harness error", "interrupted"].contains(&r.outcome.as_str())) {
+                let why = results["tests"][0]["extra_data"]["message"].as_str().unwrap_or("the harness could not grade it").to_string();
+                earlier.notes.push(format!("this run's grading failed ({why}); the grade of the earlier run is kept"));
+                earlier.key = String::new();
+                write_atomically(&dir.join("record.json"), &serde_json::to_string_pretty(&earlier).expect("a record serialises"))?;
+                return Ok(Regraded { record: earlier, results: earlier_results, previous: None });
+            }
+        }
         let layers = if handin_runs_code(&handin.kind) { self.layers() } else { Vec::new() };
         let mut results = results;
         // Which sandbox held, in the results themselves (Gradescope keeps extra_data).
         if let Some(extra) = results.get_mut("extra_data").and_then(serde_json::Value::as_object_mut) {
             extra.insert("sandbox".into(), layers.clone().into());
+            extra.insert("settings".into(), serde_json::to_value(&self.settings).expect("settings serialise"));
         }
         write_atomically(&dir.join("results.json"), &serde_json::to_string_pretty(&results).expect("JSON serialises"))?;
         let record = Record {
@@ -305,6 +397,7 @@ impl Grader {
             key,
             sandbox: layers,
             notes: staged.notes,
+            settings: self.settings.clone(),
         };
         // An interrupted grading is not kept: the next run grades the hand-in again.
         if outcome == "interrupted" {
@@ -312,7 +405,7 @@ impl Grader {
         } else {
             write_atomically(&dir.join("record.json"), &serde_json::to_string_pretty(&record).expect("a record serialises"))?;
         }
-        Ok((record, results))
+        Ok(Regraded { record, results, previous: previous.map(|(r, _)| r) })
     }
 
     /// A report in which every check errored with `why` (a hand-in that could not run).
@@ -451,9 +544,10 @@ pub fn grade_class(args: ClassArgs) -> Result<String, String> {
     let jobs = args.jobs.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |j| j as usize);
     let next = AtomicUsize::new(0);
     let graded: Mutex<Vec<(Record, Option<serde_json::Value>)>> = Mutex::new(Vec::new());
+    let previous: Mutex<Vec<Record>> = Mutex::new(Vec::new());
     std::thread::scope(|scope| {
         for slot in 0..jobs.min(handins.len()) {
-            let (grader, handins, next, graded, out) = (&grader, &handins, &next, &graded, &out);
+            let (grader, handins, next, graded, out, previous) = (&grader, &handins, &next, &graded, &out, &previous);
             scope.spawn(move || loop {
                 if interrupted() {
                     break;
@@ -461,8 +555,13 @@ pub fn grade_class(args: ClassArgs) -> Result<String, String> {
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some(handin) = handins.get(i) else { break };
                 // One hand-in's failure is its own outcome; the class goes on.
-                let (record, results) = match grader.grade(handin, &student_dir(out, &handin.id), args.force, slot) {
-                    Ok((record, results)) => (record, Some(results)),
+                let (record, results) = match grader.grade_again(handin, &student_dir(out, &handin.id), args.force, slot) {
+                    Ok(regraded) => {
+                        if let Some(earlier) = regraded.previous {
+                            previous.lock().unwrap_or_else(|p| p.into_inner()).push(earlier);
+                        }
+                        (regraded.record, Some(regraded.results))
+                    }
                     Err(why) => (grader.harness_error(handin, &why), None),
                 };
                 eprintln!("[{}/{}] {} {} {:.1} / {:.1}", i + 1, handins.len(), printable(&record.id), record.outcome, record.score, record.max_score);
@@ -475,9 +574,12 @@ pub fn grade_class(args: ClassArgs) -> Result<String, String> {
     graded.extend(invalid.into_iter().map(|entry| (entry.record(max), None)));
     graded.sort_by(|a, b| a.0.id.cmp(&b.0.id));
     let wall = start.elapsed().as_secs_f64();
-    gradebook::write(&out, &graded, wall)?;
+    gradebook::write(&out, &graded, wall, &grader.settings)?;
     let records: Vec<Record> = graded.into_iter().map(|(r, _)| r).collect();
+    let previous = previous.into_inner().unwrap_or_else(|p| p.into_inner());
+    let regrade = gradebook::regrade(&out, &records, &previous, &grader.settings)?;
     let mut table = gradebook::table(&records, wall, jobs);
+    table.push_str(&regrade);
     for record in records.iter().filter(|r| r.outcome == INVALID) {
         table.push_str(&format!("{}: {}\n", printable(&record.id), printable(&record.notes.join("; "))));
     }
@@ -504,6 +606,7 @@ impl Grader {
             key: String::new(),
             sandbox: Vec::new(),
             notes: vec![why.to_string()],
+            settings: self.settings.clone(),
         }
     }
 }

@@ -372,7 +372,7 @@ fn flat_crate(dir: &Path, files: &[String], into: &Path) -> Result<PathBuf, Stri
     copy("Cargo.toml", &into.join("Cargo.toml"))?;
     for name in files.iter().filter(|f| f.ends_with(".rs")) {
         let text = std::fs::read_to_string(dir.join(name)).unwrap_or_default();
-        let folder = if handin::parse_grade_call(&text).is_some() { "tests" } else { "src" };
+        let folder = if crate::class::grade_call::mentions_grade(&text) { "tests" } else { "src" };
         copy(name, &into.join(folder).join(name))?;
     }
     if !into.join("src/lib.rs").is_file() {
@@ -447,7 +447,7 @@ mod tests {
         std::fs::write(flat.join("grade.rs"), "properties::grade!(x::S, only: [Redundancy]);").unwrap();
         let h = find_handin(&flat, &work).unwrap();
         assert!(work.join("crate/src/lib.rs").is_file() && work.join("crate/tests/grade.rs").is_file());
-        assert_eq!(h.kind, Kind::Rust { package: "x".into(), library: "x".into(), submission: "x::S".into(), contracts: vec!["Redundancy".into()] });
+        assert_eq!(h.kind, Kind::Rust { package: "x".into(), library: "x".into(), submission: "x::S".into(), contracts: vec!["Redundancy".into()], uses: Vec::new() });
 
         let answers = dir.join("e");
         std::fs::create_dir_all(&answers).unwrap();

@@ -288,3 +288,52 @@ fn invalid_class_options_are_errors_naming_the_option() {
         assert!(!out.join("students/alice/results.json").exists(), "{option} {value}: nothing is graded");
     }
 }
+
+/// A regrade uses today's settings: a changed points file or case scale grades every hand-in
+/// again (none is `cached`), says which settings changed, and lists in `regrade.csv` the old
+/// and new totals of the students whose grade changed; every record and results.json states
+/// the settings. A harness error never replaces a good earlier grade.
+#[test]
+fn a_regrade_with_other_settings_grades_again_and_reports_the_changes() {
+    let dir = scratch("regrade");
+    let (class, out) = (dir.join("in"), dir.join("out"));
+    std::fs::create_dir_all(&class).unwrap();
+    common::python(&class, "alice");
+    common::crashing(&class, "ben");
+    ok(&grade_class(&class, &out, &[]));
+    let first = grades(&out);
+    let again = ok(&grade_class(&class, &out, &[]));
+    assert!(grades(&out).iter().all(|g| g.1 == "cached"), "{again}");
+
+    // Another points file: everyone is graded again, and alice's total changes.
+    let points = dir.join("reweight.toml");
+    std::fs::write(&points, "[checks.pg_realises_primary_task]\npoints = 10\n").unwrap();
+    let table = ok(&grade_class(&class, &out, &["--points", points.to_str().unwrap()]));
+    let rows = grades(&out);
+    assert!(rows.iter().all(|g| g.1 != "cached"), "a new points file regrades: {table}");
+    assert!(table.contains("settings changed since the earlier grading: points") && table.contains("points_hash"), "{table}");
+    let regrade = std::fs::read_to_string(out.join("regrade.csv")).unwrap();
+    let alice = regrade.lines().find(|l| l.starts_with("alice,")).unwrap_or_else(|| panic!("{regrade}"));
+    assert_eq!(alice, format!("alice,graded,{},graded,{},{}", first[0].2, rows[0].2, 84), "{regrade}");
+    assert!(!regrade.contains("ben,"), "ben's grade did not change: {regrade}");
+    let record = json(&common::student(&out, "alice").join("record.json"));
+    assert!(record["settings"]["points"].as_str().unwrap().ends_with("reweight.toml"), "{record}");
+    let results = json(&common::student(&out, "alice").join("results.json"));
+    assert_eq!(results["extra_data"]["settings"]["case_scale"], 0.2, "{}", results["extra_data"]);
+
+    // Another case scale regrades too.
+    let output = run(&["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "2", "--timeout", "2", "--handin-budget", "120", "--points", points.to_str().unwrap()], &[("MIDTERM_CASE_SCALE", "0.3")]);
+    let table = ok(&output);
+    assert!(table.contains("case_scale: 0.2 → 0.3") && grades(&out).iter().all(|g| g.1 != "cached"), "{table}");
+
+    // The harness failing on alice (her report cannot be written) keeps her earlier grade.
+    let report = common::student(&out, "alice").join("report.txt");
+    std::fs::remove_file(&report).unwrap();
+    std::fs::create_dir_all(&report).unwrap();
+    let output = run(&["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "2", "--timeout", "2", "--handin-budget", "120", "--points", points.to_str().unwrap(), "--force"], &[("MIDTERM_CASE_SCALE", "0.3")]);
+    let table = ok(&output);
+    let alice = grades(&out).into_iter().find(|g| g.0 == "alice").unwrap();
+    assert_eq!((alice.1.as_str(), alice.2), ("graded", rows[0].2), "{table}");
+    let record = json(&common::student(&out, "alice").join("record.json"));
+    assert!(record["notes"].to_string().contains("the grade of the earlier run is kept"), "{record}");
+}
