@@ -97,14 +97,17 @@ impl Invalid {
 /// its reason: an entry of no known kind, an id that is not an id ([`StudentId`]), or an
 /// id that several entries claim (all of them are refused, and named). Only a class folder
 /// that cannot be read at all is an error.
-pub fn discover(dir: &Path) -> Result<(Vec<Handin>, Vec<Invalid>), String> {
+///
+/// `skip` is left out: the output folder, when it lies in the class folder.
+pub fn discover(dir: &Path, skip: &Path) -> Result<(Vec<Handin>, Vec<Invalid>), String> {
+    let skip = skip.canonicalize().ok();
     let entries = std::fs::read_dir(dir).map_err(|e| format!("cannot read the class folder {}: {e}", dir.display()))?;
     let mut handins = Vec::new();
     let mut invalid = Vec::new();
     for entry in entries {
         let path = entry.map_err(|e| format!("cannot read the class folder {}: {e}", dir.display()))?.path();
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        if name.starts_with('.') {
+        if name.starts_with('.') || (skip.is_some() && path.canonicalize().ok() == skip) {
             continue;
         }
         match read(&path) {

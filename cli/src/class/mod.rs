@@ -525,7 +525,7 @@ pub fn grade_class(args: ClassArgs) -> Result<String, String> {
     #[cfg(unix)]
     properties::process::interrupt::stop_on_signal();
     let out = std::path::absolute(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
-    let (handins, invalid) = handin::discover(&args.dir)?;
+    let (handins, invalid) = handin::discover(&args.dir, &out)?;
     if handins.is_empty() && invalid.is_empty() {
         return Err(format!("the class folder {} has no hand-in", args.dir.display()));
     }

@@ -337,3 +337,80 @@ fn a_regrade_with_other_settings_grades_again_and_reports_the_changes() {
     let record = json(&common::student(&out, "alice").join("record.json"));
     assert!(record["notes"].to_string().contains("the grade of the earlier run is kept"), "{record}");
 }
+
+/// No single entry stops the class or loses the gradebook: entries that are no hand-in
+/// (a stray file, an empty folder, a FIFO, a link to a folder, an unknown manifest field, a
+/// malformed Cargo.toml, a typo in `only:`, `only: []`, `contracts = []`, an id that is an
+/// option), hand-ins holding a dangling link, a link loop, a FIFO, a link to /dev/zero and a
+/// 6 GB sparse core, hand-ins named like the gradebook's files, the output folder inside
+/// the class folder, and one name in NFC and NFD: each is its own row, the others graded.
+#[test]
+#[cfg(unix)]
+fn no_single_entry_stops_the_class_or_loses_the_gradebook() {
+    let dir = scratch("entries-all");
+    let class = dir.join("in");
+    let out = class.join("graded");
+    std::fs::create_dir_all(&class).unwrap();
+    common::python(&class, "alice");
+    std::fs::write(class.join("README.txt"), "hand-ins are below").unwrap();
+    std::fs::create_dir_all(class.join("empty")).unwrap();
+    let fifo = std::ffi::CString::new(class.join("pipe").to_str().unwrap()).unwrap();
+    // SAFETY: mkfifo(3) with a NUL-terminated path.
+    assert_eq!(unsafe { libc::mkfifo(fifo.as_ptr(), 0o600) }, 0);
+    std::os::unix::fs::symlink(class.join("alice-dir-target"), class.join("linked")).unwrap();
+    std::fs::create_dir_all(class.join("alice-dir-target")).unwrap();
+    std::fs::write(class.join("alice-dir-target/main.py"), "").unwrap();
+    for (id, manifest) in [("typo-field", "command = \"exit 0\"\nstudnet_id = \"x\"\n"), ("no-contracts", "rust_type = \"x::Y\"\ncontracts = []\n")] {
+        std::fs::create_dir_all(class.join(id)).unwrap();
+        std::fs::write(class.join(id).join("submission.toml"), manifest).unwrap();
+    }
+    std::fs::write(class.join("no-contracts/Cargo.toml"), "[package]\nname = \"x\"\nversion = \"0.1.0\"\n").unwrap();
+    for (id, cargo, test) in [
+        ("bad-cargo", "[package\nname = \"x\"\n", "properties::grade!(x::Y);"),
+        ("typo-only", "[package]\nname = \"x\"\nversion = \"0.1.0\"\n", "properties::grade!(x::Y, only: [Redundancy, Dynamcs]);"),
+        ("empty-only", "[package]\nname = \"x\"\nversion = \"0.1.0\"\n", "properties::grade!(x::Y, only: []);"),
+    ] {
+        std::fs::create_dir_all(class.join(id).join("tests")).unwrap();
+        std::fs::write(class.join(id).join("Cargo.toml"), cargo).unwrap();
+        std::fs::write(class.join(id).join("tests/grade.rs"), test).unwrap();
+    }
+    std::fs::copy(common::workspace().join("example-submission/python/student.py"), class.join("-x.py")).unwrap();
+    // Hand-ins whose files would stall or flood a naive reader.
+    let messy = class.join("messy");
+    std::fs::create_dir_all(&messy).unwrap();
+    std::fs::copy(common::workspace().join("example-submission/python/student.py"), messy.join("main.py")).unwrap();
+    std::os::unix::fs::symlink(messy.join("nowhere"), messy.join(".venv")).unwrap();
+    std::os::unix::fs::symlink(messy.join("loop"), messy.join("loop")).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", messy.join("zero")).unwrap();
+    let fifo = std::ffi::CString::new(messy.join("fifo").to_str().unwrap()).unwrap();
+    // SAFETY: as above.
+    assert_eq!(unsafe { libc::mkfifo(fifo.as_ptr(), 0o600) }, 0);
+    std::fs::File::create(messy.join("core")).unwrap().set_len(6 << 30).unwrap();
+    common::python(&class, "grades.csv");
+    common::python(&class, "summary.html");
+    common::python(&class, "Jos\u{e9}");
+    common::python(&class, "Jose\u{301}");
+
+    ok(&grade_class(&class, &out, &[]));
+    // The second run, with the output folder inside the class folder, is not disturbed.
+    let table = ok(&grade_class(&class, &out, &[]));
+    let rows = grades(&out);
+    // A name that a spreadsheet would compute (`-x.py`) is written as text: `'-x.py`.
+    let outcome = |id: &str| rows.iter().find(|r| r.0.trim_start_matches('\'') == id).unwrap_or_else(|| panic!("no row {id}:\n{table}")).1.clone();
+    for id in ["README.txt", "empty", "pipe", "linked", "typo-field", "no-contracts", "bad-cargo", "typo-only", "empty-only", "-x.py", "Jos\u{e9}.py", "Jose\u{301}.py"] {
+        assert_eq!(outcome(id), "invalid hand-in", "{id}:\n{table}");
+    }
+    for id in ["alice", "messy", "grades.csv", "summary.html"] {
+        assert!(outcome(id) == "cached" || outcome(id) == "graded", "{id}: {table}");
+    }
+    assert!(rows.iter().all(|r| r.0 != "graded"), "the output folder is no entry: {table}");
+    assert!(table.contains("Dynamcs") && table.contains("studnet_id") && table.contains("`only: []` grades nothing") && table.contains("`contracts = []` grades nothing"), "{table}");
+    let record = json(&common::student(&out, "messy").join("record.json"));
+    let notes = record["notes"].to_string();
+    for note in [".venv: not copied (a symbolic link)", "loop: not copied (a symbolic link)", "zero: not copied (a symbolic link)", "fifo: not copied (a FIFO)", "core: not copied (over 64 MiB)"] {
+        assert!(notes.contains(note), "{note}: {notes}");
+    }
+    for file in ["grades.csv", "summary.json", "summary.html"] {
+        assert!(out.join(file).is_file(), "{file}");
+    }
+}
