@@ -194,8 +194,15 @@ pub fn grade(args: GradeArgs) -> Result<String, String> {
             }
         }
     }
+    // Debugging output on stdout costs no point, but is said, in the report and the results.
+    let warning = process.as_ref().and_then(|child| child.warnings());
     if let Some(path) = &args.results {
-        let json = serde_json::to_string_pretty(&report.to_gradescope()).expect("report serialises");
+        let mut gradescope = report.to_gradescope();
+        if let Some(warning) = &warning {
+            gradescope["output"] = format!("{warning}\n{}", gradescope["output"].as_str().unwrap_or_default()).into();
+            gradescope["extra_data"]["warnings"] = serde_json::json!([warning]);
+        }
+        let json = serde_json::to_string_pretty(&gradescope).expect("report serialises");
         // Whole or not at all: a reader never sees half a file.
         let tmp = path.with_extension(format!("tmp-{}", std::process::id()));
         std::fs::write(&tmp, json).and_then(|()| std::fs::rename(&tmp, path)).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
@@ -204,5 +211,6 @@ pub fn grade(args: GradeArgs) -> Result<String, String> {
         Some(child) if Some(child.command()) != args.cmd.as_deref() => format!("run as `{}` (relative paths made absolute)\n", child.command()),
         _ => String::new(),
     };
-    Ok(format!("Grading the {name} submission\n{run_as}\n{}", report.to_table()))
+    let warning = warning.map_or(String::new(), |w| format!("\n{w}\n"));
+    Ok(format!("Grading the {name} submission\n{run_as}\n{}{warning}", report.to_table()))
 }

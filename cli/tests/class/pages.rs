@@ -173,7 +173,8 @@ fn hand_ins_whose_results_are_reused_get_their_pages_too() {
     std::fs::remove_file(again.join("summary.html")).unwrap();
     std::fs::remove_file(again.join("students/alice/feedback.html")).unwrap();
     std::fs::write(again.join("students/olivia/feedback.html"), "stale").unwrap();
-    let run = common::run(&["grade-class", &class.display().to_string(), "--out", &again.display().to_string(), "--jobs", "2"], &[]);
+    // The same settings as the first run: a change of settings would grade again.
+    let run = common::run(&["grade-class", &class.display().to_string(), "--out", &again.display().to_string(), "--jobs", "2", "--timeout", "5"], &[]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let summary = common::json(&again.join("summary.json"));
     assert!(summary["records"].as_array().unwrap().iter().all(|r| r["outcome"] == "cached" || r["outcome"] == "invalid hand-in"), "{summary}");

@@ -422,3 +422,50 @@ fn grading_a_slow_failing_child_prints_no_proptest_notice() {
     assert!(!stderr.contains("Aborting shrinking") && !stderr.contains("proptest"), "{stderr}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A stray debugging `print` on stdout costs no point: the complete Python hand-in that
+/// prints a line before each reply scores full marks, with a warning quoting the line, in
+/// about the time of the clean one. A reply with another request's id is a protocol
+/// violation: that check errors at once (no shrinking), and the others get a fresh child.
+#[test]
+fn stdout_noise_is_a_warning_and_a_protocol_violation_stops_its_check_at_once() {
+    let dir = folder("noise");
+    let complete = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../example-submission/python/complete.py")).unwrap();
+    let noisy = complete.replacen("        sys.stdout.write(json.dumps(reply) + \"\\n\")", "        print(\"debug: got\", request[\"method\"])\n        sys.stdout.write(json.dumps(reply) + \"\\n\")", 1);
+    assert_ne!(noisy, complete, "the patch applies");
+    std::fs::write(dir.join("noisy.py"), &noisy).unwrap();
+    let (out, results, noisy_time) = grade_in(&dir, &["--cmd", "python3 noisy.py"], Duration::from_secs(240));
+    let report = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(results["score"], results["extra_data"]["max_score"], "{report}");
+    assert!(report.contains("warning: the program wrote") && report.contains("\"debug: got"), "{report}");
+    assert!(results["output"].as_str().unwrap().contains("write debugging output to stderr"), "{}", results["output"]);
+
+    // Wrong ids: every check errs at once, the run stays short.
+    let liar = complete.replacen("reply = {\"jsonrpc\": \"2.0\", \"id\": request.get(\"id\")}", "reply = {\"jsonrpc\": \"2.0\", \"id\": 10**9 if request.get(\"method\") == \"redundancy.pseudoinverse\" else request.get(\"id\")}", 1);
+    assert_ne!(liar, complete, "the patch applies");
+    std::fs::write(dir.join("liar.py"), &liar).unwrap();
+    let (out, results, liar_time) = grade_in(&dir, &["--cmd", "python3 liar.py"], Duration::from_secs(240));
+    assert!(out.status.success());
+    let penrose = results["tests"].as_array().unwrap().iter().find(|t| t["name"] == "pseudoinverse_penrose").unwrap();
+    assert_eq!(penrose["extra_data"]["status"], "errored", "{penrose}");
+    assert!(penrose["extra_data"]["message"].as_str().unwrap().contains("a protocol violation: a reply with id 1000000000"), "{penrose}");
+    assert!(penrose["extra_data"]["counterexample"].is_null(), "a protocol violation is not shrunk: {penrose}");
+    let kinematics = results["tests"].as_array().unwrap().iter().find(|t| t["name"] == "kinematics_matches_oracle").unwrap();
+    assert_eq!(kinematics["extra_data"]["status"], "passed", "the other checks get a fresh child");
+    eprintln!("noisy {noisy_time:?}, liar {liar_time:?}");
+}
+
+/// A child that floods stderr (9 MiB before its first reply) is read line by line only up
+/// to the cap, then drained unread: its message says so, and what is kept stays bounded.
+#[test]
+fn a_stderr_flood_is_capped_with_a_note() {
+    let dir = folder("flood");
+    let flood = "import sys\nsys.stdin.readline()\nsys.stderr.write(('x' * 1000 + '\\n') * 9500)\nsys.stderr.flush()\nsys.exit(3)\n";
+    std::fs::write(dir.join("flood.py"), flood).unwrap();
+    let (out, results, _) = grade_in(&dir, &["--cmd", "python3 flood.py", "--timeout", "5"], Duration::from_secs(120));
+    assert!(out.status.success());
+    let message = results["tests"][0]["extra_data"]["message"].as_str().unwrap();
+    assert!(message.contains("over 8 MiB to stderr: the rest is not kept"), "{}", &message[..message.len().min(3000)]);
+    assert!(message.len() < 20_000, "what is kept is bounded: {} bytes", message.len());
+}

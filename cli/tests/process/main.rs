@@ -99,7 +99,8 @@ fn a_garbage_or_crashing_child_fails_its_checks_and_the_report_is_written() {
         let text = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.success(), "the harness itself must not fail: {}", String::from_utf8_lossy(&out.stderr));
         assert!(text.contains("score 0.0 / 76.0"), "{cmd}: {text}");
-        assert!(text.contains("malformed JSON") || text.contains("exited"), "{cmd}: the report says why: {text}");
+        // A line that is not JSON is debugging output (a warning), then no reply comes.
+        assert!((text.contains("no reply") && text.contains("\"this is not json\"")) || text.contains("exited"), "{cmd}: the report says why: {text}");
         let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
         assert_eq!(json["score"], 0.0);
         let _ = std::fs::remove_dir_all(&dir);

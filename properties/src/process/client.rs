@@ -42,6 +42,16 @@ pub const UNRESPONSIVE_AFTER: usize = 3;
 /// contract's constant, `midterm_contract::process::PROBE`).
 pub use midterm_contract::process::PROBE;
 
+/// How many lines of stdout noise a warning quotes.
+const NOISE_KEPT: usize = 3;
+
+/// Whether a stdout line is debugging output rather than a reply: a reply is a JSON
+/// object, so a line that does not start with `{` is noise (a line that does, but is no
+/// valid reply to the request, is a protocol violation).
+fn is_noise(line: &str) -> bool {
+    !line.trim_start().starts_with('{')
+}
+
 /// A line of the child's stdout, as its reader thread hands it over.
 enum Line {
     Text(String),
@@ -225,6 +235,9 @@ struct State {
     timeouts: Vec<String>,
     /// Why the child is not asked any more (it cannot answer, it is unresponsive).
     given_up: Option<String>,
+    /// Lines of its stdout that were no reply (debugging output): how many, and the first
+    /// few (clipped). They cost no point; the report warns of them.
+    noise: (usize, Vec<String>),
 }
 
 impl State {
@@ -273,6 +286,21 @@ impl ProcessSubmission {
     pub fn with_spawner(mut self, spawner: Spawner) -> Self {
         self.spawner = Some(spawner);
         self
+    }
+
+    /// A warning on the child's stdout lines that were no reply, if it wrote any: they cost
+    /// no point, but they slow the grading and belong on stderr.
+    pub fn warnings(&self) -> Option<String> {
+        let state = self.lock();
+        let (count, first) = &state.noise;
+        (*count > 0).then(|| {
+            format!(
+                "warning: the program wrote {count} line{} on stdout that {} not a reply (stdout carries only the replies; write debugging output to stderr); they were ignored, e.g. {}",
+                if *count == 1 { "" } else { "s" },
+                if *count == 1 { "is" } else { "are" },
+                first.iter().map(|l| format!("{l:?}")).collect::<Vec<_>>().join(", ")
+            )
+        })
     }
 
     /// The command line as it is run (relative paths made absolute).
@@ -328,9 +356,18 @@ impl ProcessSubmission {
         let log = stderr.clone();
         std::thread::spawn(move || {
             let mut reader = BufReader::new(child_stderr);
+            let mut read = 0usize;
             // A line longer than the cap arrives in pieces: memory stays bounded.
             while let Ok(Some(line)) = capped_line(&mut reader, MAX_STDERR_LINE) {
+                read += line.as_ref().map_or_else(Vec::len, Vec::len) + 1;
                 log.lock().unwrap_or_else(|p| p.into_inner()).push(text(line.unwrap_or_else(|piece| piece)));
+                if read > MAX_STDERR {
+                    // Past the cap the rest is drained unread, so the child never blocks on
+                    // a full pipe and the grading does not pay for its output line by line.
+                    log.lock().unwrap_or_else(|p| p.into_inner()).push(format!("[the child wrote over {} MiB to stderr: the rest is not kept]", MAX_STDERR >> 20));
+                    let _ = std::io::copy(&mut reader, &mut std::io::sink());
+                    break;
+                }
             }
             log.lock().unwrap_or_else(|p| p.into_inner()).closed = true;
         });
@@ -377,7 +414,23 @@ impl ProcessSubmission {
         run.next_id += 1;
         let request = json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}).to_string();
         let delivered = writeln!(run.stdin, "{request}").and_then(|_| run.stdin.flush()).is_ok();
-        let fault = match delivered.then(|| run.await_line(wait)) {
+        let deadline = Instant::now() + wait;
+        let left = || deadline.saturating_duration_since(Instant::now());
+        let mut reply = if delivered { Some(run.await_line(left())) } else { None };
+        // A line that is not JSON at all is the child's debugging output, not its reply:
+        // noted (it costs no point), and the reply awaited after it.
+        while let Some(Ok(Line::Text(line))) = &reply {
+            if !is_noise(line) {
+                break;
+            }
+            state.noise.0 += 1;
+            if state.noise.1.len() < NOISE_KEPT {
+                state.noise.1.push(line.chars().take(200).collect());
+            }
+            reply = Some(state.running.as_mut().expect("running").await_line(left()));
+        }
+        let run = state.running.as_mut().expect("started by the caller");
+        let fault = match reply {
             Some(Ok(Line::Text(line))) => {
                 record(&request, &line);
                 return Ok((id, line));
@@ -503,14 +556,16 @@ impl ProcessSubmission {
             Err(_) if non_finite_as_null(line).and_then(|l| serde_json::from_str::<Value>(&l).ok()).is_some_and(|r| r["id"] == json!(id)) => {
                 return Err(Unavailable::Failed(format!("{method}: the reply contains NaN or Infinity (a non-finite result; JSON has no such numbers): {}", excerpt())));
             }
+            // A protocol violation is no property of the input: the check errors at once
+            // (its case is not shrunk) and the next one gets a fresh child.
             Err(e) => {
                 state.end();
-                return Err(Unavailable::Failed(format!("{method}: malformed JSON from the child ({e}): {} (stdout carries only the replies: write debugging output to stderr)", excerpt())));
+                return Err(Unavailable::Unanswered(format!("{method}: a protocol violation: malformed JSON from the child ({e}): {} (the child was restarted)", excerpt())));
             }
         };
         if reply["id"] != json!(id) {
             state.end();
-            return Err(Unavailable::Failed(format!("{method}: reply with id {} to request {id}", reply["id"])));
+            return Err(Unavailable::Unanswered(format!("{method}: a protocol violation: a reply with id {} to request {id}: {} (the child was restarted)", reply["id"], excerpt())));
         }
         if let Some(err) = reply.get("error") {
             if err["code"] == json!(-32601) {
@@ -623,6 +678,9 @@ impl Drop for ProcessSubmission {
 
 /// Longer stderr lines are split into pieces of this size.
 const MAX_STDERR_LINE: usize = 64 << 10;
+
+/// The most stderr read line by line from one child (8 MiB); the rest is drained unread.
+const MAX_STDERR: usize = 8 << 20;
 
 /// Text of a line from the child (invalid UTF-8 replaced, not an error).
 fn text(bytes: Vec<u8>) -> String {
