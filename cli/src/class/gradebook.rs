@@ -147,15 +147,23 @@ pub fn write(out: &Path, graded: &[(Record, Option<Value>)], wall_seconds: f64, 
         bins[((percent / 10.0) as usize).min(9)] += 1;
     }
     let distribution: Vec<Value> = bins.iter().enumerate().map(|(i, count)| json!({ "from_percent": 10 * i, "to_percent": 10 * (i + 1), "students": count })).collect();
-    let mut scores: Vec<f64> = records.iter().map(|r| r.score).collect();
-    scores.sort_by(f64::total_cmp);
+    // Statistics on each student's percentage of their own maximum: an answer file's 21/23
+    // and a program's 70/76 are both ≈ 92 %.
+    let mut percents: Vec<f64> = records.iter().map(|r| if r.max_score > 0.0 { 100.0 * r.score / r.max_score } else { 0.0 }).collect();
+    percents.sort_by(f64::total_cmp);
+    let median = match percents.len() {
+        0 => 0.0,
+        k if k % 2 == 1 => percents[k / 2],
+        k => (percents[k / 2 - 1] + percents[k / 2]) / 2.0,
+    };
     let summary = json!({
         "students": records.len(),
         "wall_seconds": wall_seconds,
         "score": {
             "max": records.first().map_or(0.0, |r| r.max_score),
-            "mean": scores.iter().sum::<f64>() / n,
-            "median": scores.get(scores.len() / 2).copied().unwrap_or(0.0),
+            "mean_percent": percents.iter().sum::<f64>() / n,
+            "median_percent": median,
+            "of": "each student's percentage of their own maximum",
         },
         "distribution": distribution,
         "checks": per_check,

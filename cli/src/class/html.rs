@@ -392,17 +392,15 @@ fn inline_svg(svg: &str, prefix: &str) -> Option<String> {
 
 /// The class's page, from `summary.json` and the students' `records`.
 fn summary_page(summary: &Value, records: &[Value]) -> String {
-    let max = summary["score"]["max"].as_f64().unwrap_or(0.0);
     let reasons: &[Value] = summary["failure_reasons"].as_array().map_or(&[], Vec::as_slice);
     let mut body = String::from("<h1>Class summary</h1>\n");
     let _ = writeln!(
         body,
-        "<p>{} students · mean <strong>{} / {m}</strong> · median <strong>{} / {m}</strong> · graded in {:.0} s · <a href=\"grades.csv\">grades.csv</a> · <a href=\"summary.json\">summary.json</a></p>",
+        "<p>{} students · mean <strong>{:.0} %</strong> · median <strong>{:.0} %</strong> of each student's maximum · graded in {:.0} s · <a href=\"grades.csv\">grades.csv</a> · <a href=\"summary.json\">summary.json</a></p>",
         summary["students"].as_u64().unwrap_or(records.len() as u64),
-        points(summary["score"]["mean"].as_f64().unwrap_or(0.0)),
-        points(summary["score"]["median"].as_f64().unwrap_or(0.0)),
+        summary["score"]["mean_percent"].as_f64().unwrap_or(0.0),
+        summary["score"]["median_percent"].as_f64().unwrap_or(0.0),
         summary["wall_seconds"].as_f64().unwrap_or(0.0),
-        m = points(max),
     );
     let reasons_link = if reasons.is_empty() { "" } else { " · <a href=\"#reasons\">failure reasons</a>" };
     let _ = writeln!(body, "<p class=\"note\">{}</p>", escape(&sandbox_line(records)));
@@ -425,7 +423,7 @@ fn summary_page(summary: &Value, records: &[Value]) -> String {
     body.push_str("<h2 id=\"distribution\">Score distribution</h2>\n<p class=\"note\">Students per tenth of the maximum score.</p>\n");
     body.push_str(&histogram(summary["distribution"].as_array().map_or(&[], Vec::as_slice)));
     body.push_str("<h2 id=\"pass-rates\">Pass rate per check</h2>\n<p class=\"note legend\">");
-    for status in ["passed", "failed", "errored", "not implemented", "missing"] {
+    for status in ["passed", "failed", "errored", "not implemented"] {
         let _ = write!(body, "<span><i style=\"background:{}\"></i>{status}</span>", colour(status));
     }
     body.push_str("</p>\n");
@@ -541,7 +539,9 @@ fn pass_rates(checks: &[Value]) -> String {
     for (i, check) in checks.iter().enumerate() {
         let name = str_of(check, "check");
         let counts = &check["counts"];
-        let total: u64 = counts.as_object().map_or(0, |c| c.values().filter_map(Value::as_u64).sum()).max(1);
+        // The students this check graded: the bar and its label share this denominator (the
+        // hand-ins that were not graded by it, "missing", are left out of both).
+        let total: u64 = counts.as_object().map_or(0, |c| c.iter().filter(|(s, _)| s.as_str() != "missing").filter_map(|(_, n)| n.as_u64()).sum()).max(1);
         let y = row * i as f64;
         let _ = writeln!(
             svg,
@@ -552,7 +552,7 @@ fn pass_rates(checks: &[Value]) -> String {
         );
         let mut x = label;
         let statuses = ["passed", "failed", "errored", "not implemented"];
-        let others = counts.as_object().into_iter().flatten().filter(|(s, _)| !statuses.contains(&s.as_str()));
+        let others = counts.as_object().into_iter().flatten().filter(|(s, _)| !statuses.contains(&s.as_str()) && s.as_str() != "missing");
         for (status, n) in statuses.iter().map(|s| (s.to_string(), counts[*s].as_u64().unwrap_or(0))).chain(others.map(|(s, n)| (s.clone(), n.as_u64().unwrap_or(0)))) {
             if n == 0 {
                 continue;

@@ -285,9 +285,16 @@ fn fit(mut json: Value) -> Value {
         }
         if let Some(tests) = json["tests"].as_array_mut() {
             for t in tests.iter_mut() {
-                if let Some(output) = t["output"].as_str().filter(|o| o.chars().count() > keep) {
-                    t["output"] = format!("{}… (clipped to fit PrairieLearn's 1 MB of results)", output.chars().take(keep).collect::<String>()).into();
+                for field in ["output", "message", "description"] {
+                    if let Some(text) = t[field].as_str().filter(|o| o.chars().count() > keep) {
+                        t[field] = format!("{}… (clipped to fit PrairieLearn's 1 MB of results)", text.chars().take(keep).collect::<String>()).into();
+                    }
                 }
+            }
+        }
+        for field in ["output", "message"] {
+            if let Some(text) = json[field].as_str().filter(|o| o.chars().count() > keep.max(2_000)) {
+                json[field] = format!("{}… (clipped to fit PrairieLearn's 1 MB of results)", text.chars().take(keep.max(2_000)).collect::<String>()).into();
             }
         }
     }

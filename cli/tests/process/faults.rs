@@ -469,3 +469,19 @@ fn a_stderr_flood_is_capped_with_a_note() {
     assert!(message.contains("over 8 MiB to stderr: the rest is not kept"), "{}", &message[..message.len().min(3000)]);
     assert!(message.len() < 20_000, "what is kept is bounded: {} bytes", message.len());
 }
+
+/// A child that echoes 200 kB in every reply (an error message as long as that) costs
+/// a bounded report: every message and every reply shown is clipped to a documented size,
+/// in the text report and in results.json.
+#[test]
+fn what_a_child_writes_is_clipped_in_every_report() {
+    let dir = folder("echo");
+    let echo = "import sys, json\nfor line in sys.stdin:\n    r = json.loads(line)\n    print(json.dumps({'jsonrpc': '2.0', 'id': r['id'], 'error': {'code': -32000, 'message': 'x' * 200000}}), flush=True)\n";
+    std::fs::write(dir.join("echo.py"), echo).unwrap();
+    let (out, results, _) = grade_in(&dir, &["--cmd", "python3 echo.py"], Duration::from_secs(240));
+    assert!(out.status.success());
+    let json = serde_json::to_string(&results).unwrap();
+    assert!(json.len() < 1_000_000, "results.json is {} bytes", json.len());
+    assert!(out.stdout.len() < 1_000_000, "the report is {} bytes", out.stdout.len());
+    assert!(json.contains("more characters not shown"), "the clipping is said");
+}

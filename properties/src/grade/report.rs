@@ -5,6 +5,23 @@ use super::{Check, Kind, Points, Verdict, Visibility};
 use crate::config::Seed;
 use std::time::Duration;
 
+/// The longest message of a check kept, in characters (the rest is cut, and said).
+pub const MAX_MESSAGE: usize = 4096;
+/// The longest minimal counterexample kept, in characters.
+pub const MAX_COUNTEREXAMPLE: usize = 8192;
+/// The longest reply of the protocol traffic kept, in characters (the requests are the
+/// harness's own, kept whole so that they can be replayed).
+pub const MAX_CALL_LINE: usize = 1000;
+
+/// `text` cut to `max` characters, saying how much was cut.
+fn clip(text: String, max: usize) -> String {
+    let count = text.chars().count();
+    if count <= max {
+        return text;
+    }
+    format!("{}… ({} more characters not shown)", text.chars().take(max).collect::<String>(), count - max)
+}
+
 /// Status of one check.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Status {
@@ -69,12 +86,12 @@ impl CheckResult {
     /// from `points`.
     pub fn new(check: &Check, verdict: Verdict, duration: Duration, points: &Points) -> Self {
         let max_points = points.points(check.name, check.default_points);
-        let (status, message, counterexample, figure, calls) = match verdict {
+        let (status, message, counterexample, figure, calls) = Self::clipped(match verdict {
             Verdict::Passed => (Status::Passed, String::new(), None, None, Vec::new()),
             Verdict::Failed { message, counterexample, figure, calls } => (Status::Failed, message, counterexample, figure, calls),
             Verdict::NotImplemented { message } => (Status::NotImplemented, message, None, None, Vec::new()),
             Verdict::Errored { message, calls } => (Status::Errored, message, None, None, calls),
-        };
+        });
         CheckResult {
             name: check.name,
             topic: check.topic,
@@ -92,6 +109,16 @@ impl CheckResult {
         }
     }
 
+    /// What a submission wrote, bounded for every format (report, results.json, pages): the
+    /// message to [`MAX_MESSAGE`] characters, the counterexample to [`MAX_COUNTEREXAMPLE`],
+    /// each reply of the protocol traffic to [`MAX_CALL_LINE`].
+    #[allow(clippy::type_complexity)]
+    fn clipped(parts: (Status, String, Option<String>, Option<String>, Vec<Call>)) -> (Status, String, Option<String>, Option<String>, Vec<Call>) {
+        let (status, message, counterexample, figure, calls) = parts;
+        let calls = calls.into_iter().map(|c| Call { request: c.request, reply: clip(c.reply, MAX_CALL_LINE) }).collect();
+        (status, clip(message, MAX_MESSAGE), counterexample.map(|c| clip(c, MAX_COUNTEREXAMPLE)), figure, calls)
+    }
+
     /// The full explanation of a non-passing check: claim, what differs, minimal input, seed.
     pub fn explanation(&self, seed: &Seed) -> String {
         let mut s = format!("check `{}` ({}): {}\nclaim: {}\n", self.name, self.topic, self.status.as_str(), self.claim);
@@ -103,9 +130,8 @@ impl CheckResult {
         }
         if !self.calls.is_empty() {
             s.push_str("its requests to the child and the replies (pipe a → line into your program to replay it):\n");
-            let clip = |line: &str| if line.chars().count() > 3000 { format!("{}…", line.chars().take(3000).collect::<String>()) } else { line.to_string() };
             for call in &self.calls {
-                s.push_str(&format!("→ {}\n← {}\n", clip(&call.request), clip(&call.reply)));
+                s.push_str(&format!("→ {}\n← {}\n", call.request, call.reply));
             }
         }
         s.push_str(&format!("seed: {seed} ({})", seed.rerun_hint()));
