@@ -69,7 +69,7 @@ fn variant(exercise: Exercise, seed: u64, json: bool, svg: Option<&Path>) -> Res
 }
 
 fn read(path: &Path) -> Result<String, String> {
-    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+    oracle::exam::fixture::read_file(path, oracle::exam::fixture::MAX_FIXTURE).map_err(|why| format!("cannot read {}: {why}", path.display()))
 }
 
 /// Solves an exercise from its fixture: a title and the named answers.

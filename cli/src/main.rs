@@ -21,7 +21,7 @@ mod sandbox;
 mod serve;
 
 use exam::Exercise;
-use std::io::Read;
+
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -90,8 +90,8 @@ fn run(cli: Cli) -> Result<String, String> {
 
 /// `midterm eval`: all of stdin through [`oracle::eval::evaluate_str`], pretty JSON out.
 fn eval() -> Result<String, String> {
-    let mut text = String::new();
-    std::io::stdin().read_to_string(&mut text).map_err(|e| format!("cannot read stdin: {e}"))?;
+    // At most 16 MiB, counted while reading (`eval < /dev/zero` is refused, not read for ever).
+    let text = oracle::exam::fixture::read_text(std::io::stdin().lock(), 16 << 20).map_err(|why| format!("cannot read stdin: {why}"))?;
     let out = oracle::eval::evaluate_str(&text).map_err(|e| e.to_string())?;
     serde_json::to_string_pretty(&out).map_err(|e| format!("cannot write the result: {e}"))
 }

@@ -550,3 +550,24 @@ fn answers_check_grades_the_bundled_answer_files() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("line 2") && err.contains("Mass"), "{err}");
 }
+
+/// Every file a command reads is read as a bounded stream: a device that never ends
+/// (`/dev/zero`) as a fixture, an answer file, a points file or `eval`'s stdin is refused
+/// at the cap, at once, with exit 2, naming the cap.
+#[test]
+#[cfg(unix)]
+fn endless_inputs_are_refused_at_their_cap() {
+    for args in [&["exam", "ex1", "--fixture", "/dev/zero"][..], &["answers", "check", "/dev/zero"], &["grade", "--points", "/dev/zero"]] {
+        let start = std::time::Instant::now();
+        let out = midterm(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("longer than") && err.contains("MiB"), "{args:?}: {err}");
+        assert!(start.elapsed() < std::time::Duration::from_secs(60), "{args:?} read for {:?}", start.elapsed());
+    }
+    let zero = std::fs::File::open("/dev/zero").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_midterm")).arg("eval").stdin(zero).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("cannot read stdin: longer than 16 MiB"), "{err}");
+}

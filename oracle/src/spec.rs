@@ -34,7 +34,7 @@ pub trait RobotFile: Sized {
 impl RobotFile for RobotSpec {
     fn read(path: &std::path::Path) -> Result<Self> {
         let what = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| OracleError::Parse { what: what.clone(), why: e.to_string() })?;
+        let text = crate::exam::fixture::read_file(path, crate::exam::fixture::MAX_FIXTURE).map_err(|why| OracleError::Parse { what: what.clone(), why })?;
         Self::parse(&what, &text)
     }
 

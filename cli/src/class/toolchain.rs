@@ -49,7 +49,12 @@ impl Toolchain {
                 PathBuf::from(given)
             }
         };
-        let (cargo, rustc) = (in_sysroot("cargo", &cargo), in_sysroot("rustc", &rustc));
+        // What the instructor names (CARGO, RUSTC) is used as it is; else the sysroot's own
+        // programs, not rustup's proxies.
+        let (cargo, rustc) = (
+            if std::env::var_os("CARGO").is_some() { PathBuf::from(&cargo) } else { in_sysroot("cargo", &cargo) },
+            if std::env::var_os("RUSTC").is_some() { PathBuf::from(&rustc) } else { in_sysroot("rustc", &rustc) },
+        );
         output(Command::new(&cargo).arg("--version"), &cargo.display().to_string()).map_err(|e| format!("the Rust toolchain: {e}; {fix}"))?;
         let version = output(Command::new(&rustc).arg("--version"), &rustc.display().to_string()).map_err(|e| format!("the Rust toolchain: {e}; {fix}"))?;
         Ok(Toolchain { sysroot, cargo, rustc, version })

@@ -117,13 +117,85 @@ pub fn binary(path: &Path, name: &str) -> Result<File, String> {
     if bytes.get(..4) != Some(b"\x7fELF") {
         return Err(format!("--binary {}: not a Linux executable (no ELF header); the platforms run Linux x86-64", path.display()));
     }
+    // Any ELF file is no midterm (`/bin/ls`): it must say so itself, and be this version.
+    let version = std::process::Command::new(path).arg("--version").stdin(std::process::Stdio::null()).output().map_err(|e| format!("--binary {}: cannot run it here: {e}", path.display()))?;
+    let said = String::from_utf8_lossy(&version.stdout).trim().to_string();
+    let expected = format!("midterm {}", env!("CARGO_PKG_VERSION"));
+    if !version.status.success() || said != expected {
+        return Err(format!("--binary {}: not this midterm: `--version` says {:?}, expected {expected:?}", path.display(), said.chars().take(80).collect::<String>()));
+    }
     Ok(File { path: name.into(), bytes, executable: true })
+}
+
+/// Refuses an `--out` that exists and is not a regular file (`/dev/full`, a folder): the
+/// bundle would be renamed over it.
+pub fn regular_file_out(out: &Path) -> Result<(), String> {
+    match std::fs::symlink_metadata(out) {
+        Ok(meta) if !meta.is_file() => Err(format!("--out {}: exists and is not a regular file; name a new file or a .zip to replace", out.display())),
+        _ => Ok(()),
+    }
+}
+
+/// Refuses an `--out` that exists and is not a folder.
+pub fn folder_out(out: &Path) -> Result<(), String> {
+    match std::fs::symlink_metadata(out) {
+        Ok(meta) if !meta.is_dir() => Err(format!("--out {}: exists and is not a folder", out.display())),
+        _ => Ok(()),
+    }
+}
+
+/// A rustup toolchain name as setup.sh and the Dockerfile may use it: `stable`, `1.89`,
+/// `nightly-2026-01-01`, letters, digits, `.`, `-` and `_` only (it is written into a
+/// shell script and an image's tag).
+pub fn toolchain_name(name: &str) -> Result<(), String> {
+    if !name.is_empty() && name.len() <= 64 && name.chars().all(|c| c.is_ascii_alphanumeric() || ".-_".contains(c)) && name.starts_with(|c: char| c.is_ascii_alphanumeric()) {
+        Ok(())
+    } else {
+        Err(format!("--rust-toolchain {name:?}: not a toolchain name (`stable`, `1.89`, `nightly-2026-01-01`: letters, digits, . - _)"))
+    }
+}
+
+/// A Docker image reference, as Docker's grammar has it: `[host[:port]/]path[:tag][@digest]`,
+/// each path component lowercase letters and digits with `.`, `_`, `__` or `-` runs between,
+/// a tag of at most 128 characters.
+pub fn image_reference(image: &str) -> Result<(), String> {
+    let bad = |why: &str| Err(format!("--image {image:?}: not a Docker image reference ({why}); e.g. you/midterm-grader:1"));
+    let (rest, digest) = match image.split_once('@') {
+        Some((rest, digest)) => (rest, Some(digest)),
+        None => (image, None),
+    };
+    if let Some(d) = digest {
+        let Some((algorithm, hex)) = d.split_once(':') else { return bad("a digest is algorithm:hex") };
+        if algorithm.is_empty() || hex.len() < 32 || !hex.chars().all(|c| c.is_ascii_hexdigit()) {
+            return bad("a digest is algorithm:hex");
+        }
+    }
+    let (path, tag) = match rest.rsplit_once(':') {
+        Some((path, tag)) if !tag.contains('/') => (path, Some(tag)),
+        _ => (rest, None),
+    };
+    if let Some(tag) = tag {
+        if tag.is_empty() || tag.len() > 128 || !tag.starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_') || !tag.chars().all(|c| c.is_ascii_alphanumeric() || "._-".contains(c)) {
+            return bad("a tag is letters, digits, . _ -");
+        }
+    }
+    let mut components: Vec<&str> = path.split('/').collect();
+    // A first component with a `.` or a `:` or `localhost` is a registry host.
+    if components.len() > 1 && (components[0].contains('.') || components[0].contains(':') || components[0] == "localhost") {
+        components.remove(0);
+    }
+    let component_ok = |c: &str| !c.is_empty() && c.starts_with(|x: char| x.is_ascii_lowercase() || x.is_ascii_digit()) && c.ends_with(|x: char| x.is_ascii_lowercase() || x.is_ascii_digit()) && c.chars().all(|x| x.is_ascii_lowercase() || x.is_ascii_digit() || "._-".contains(x));
+    if path.is_empty() || path.len() > 255 || !components.iter().all(|c| component_ok(c)) {
+        return bad("path components are lowercase letters, digits and . _ -");
+    }
+    Ok(())
 }
 
 /// Writes `files` into a zip at `out` (deflated; scripts and binaries executable). Times are
 /// the zip format's earliest (1980-01-01), so the same inputs give the same bytes.
 pub fn write_zip(out: &Path, files: &[File]) -> Result<(), String> {
     use zip::write::SimpleFileOptions;
+    regular_file_out(out)?;
     let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", out.display());
     if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).map_err(|e| fail(&e))?;
@@ -147,6 +219,7 @@ pub fn write_zip(out: &Path, files: &[File]) -> Result<(), String> {
 
 /// Writes `files` under the folder `out` (scripts and binaries executable).
 pub fn write_folder(out: &Path, files: &[File]) -> Result<(), String> {
+    folder_out(out)?;
     for f in files {
         let path: PathBuf = out.join(&f.path);
         let fail = |e: std::io::Error| format!("cannot write {}: {e}", path.display());

@@ -150,6 +150,7 @@ impl BundleOptions {
     /// The grading options as the arguments of `midterm autograder run`, shell-quoted (the
     /// points file is the script's own).
     pub fn run_arguments(&self) -> Result<String, String> {
+        bundle::toolchain_name(&self.rust_toolchain)?;
         let g = &self.grading;
         for (name, value) in [("--timeout", g.timeout), ("--handin-budget", g.handin_budget)] {
             if !(value > 0.0 && value.is_finite()) {

@@ -97,7 +97,10 @@ pub fn bundle(args: BundleArgs) -> Result<String, String> {
         return Err(format!("--question {:?}: a folder name", args.question));
     }
     let image = match (&args.image, &o.binary) {
-        (Some(image), _) => image.clone(),
+        (Some(image), _) => {
+            bundle::image_reference(image)?;
+            image.clone()
+        }
         (None, Some(_)) => "prairielearn/grader-python".to_string(),
         (None, None) => return Err("--image NAME: the Docker Hub image you will build from OUT/image/Dockerfile and push (info.json names it; PrairieLearn pulls it)".into()),
     };

@@ -414,3 +414,25 @@ fn no_single_entry_stops_the_class_or_loses_the_gradebook() {
         assert!(out.join(file).is_file(), "{file}");
     }
 }
+
+/// The instructor's toolchain slips are the run's error, said once before any hand-in
+/// (never "the hand-in does not compile" for every Rust student): a cargo that does not
+/// exist, a cargo profile that is not defined.
+#[test]
+fn a_broken_toolchain_or_profile_is_the_runs_error() {
+    let dir = scratch("toolchain");
+    let (class, out) = (dir.join("in"), dir.join("out"));
+    std::fs::create_dir_all(&class).unwrap();
+    common::rust_crate(&class, "carol", |lib| lib);
+    common::python(&class, "alice");
+    let warm = dir.join("warm");
+    let output = run(&["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--target-dir", warm.to_str().unwrap()], &[("CARGO", "/nonexistent/cargo")]);
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{err}");
+    assert!(err.contains("the Rust toolchain") && err.contains("/nonexistent/cargo"), "{err}");
+    assert!(!common::student(&out, "alice").exists(), "nothing is graded");
+    let output = run(&["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--target-dir", warm.to_str().unwrap(), "--cargo-profile", "nonexistent"], &[]);
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{err}");
+    assert!(err.contains("the warm runner does not build") && err.contains("nonexistent"), "{err}");
+}

@@ -501,3 +501,34 @@ fn prairielearn_bundle_grades_rust_hand_ins() {
     assert!(message.contains("does not compile"), "{message}");
     assert!(results["format_errors"][0].as_str().unwrap().contains("error"), "{results}");
 }
+
+/// The instructor's slips in a bundle's options are errors naming the option, before
+/// anything is written: an `--out` that is a device (the zip would be renamed over
+/// `/dev/full`), a toolchain name that is shell code, an image name that is no Docker
+/// reference, and a `--binary` that is an ELF file but no midterm.
+#[test]
+#[cfg(unix)]
+fn bundle_options_that_would_break_the_platform_are_refused() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = scratch("bundle-slips");
+    let refused = |args: &[&str], expected: &str| {
+        let out = common::run(args, &[]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(expected), "{args:?}: {err}");
+    };
+    refused(&["autograder", "gradescope", "--out", "/dev/full"], "--out /dev/full: exists and is not a regular file");
+    assert!(std::fs::metadata("/dev/full").unwrap().file_type().is_char_device(), "/dev/full is still a device");
+    let zip = dir.join("a.zip");
+    refused(&["autograder", "gradescope", "--out", zip.to_str().unwrap(), "--rust-toolchain", "stable\"; rm -rf /tmp/x; \""], "--rust-toolchain");
+    refused(&["autograder", "gradescope", "--out", zip.to_str().unwrap(), "--binary", "/bin/ls"], "not this midterm");
+    let pl = dir.join("pl");
+    refused(&["autograder", "prairielearn", "--out", pl.to_str().unwrap(), "--image", "You/Midterm Grader"], "not a Docker image reference");
+    assert!(!zip.exists() && !pl.exists(), "nothing is written");
+    // And what is valid is accepted.
+    for image in ["you/midterm-grader", "ghcr.io/course/midterm:2026.1", "localhost:5000/a/b_c:tag"] {
+        let out = common::run(&["autograder", "prairielearn", "--out", pl.to_str().unwrap(), "--image", image], &[]);
+        assert!(out.status.success(), "{image}: {}", String::from_utf8_lossy(&out.stderr));
+        let _ = std::fs::remove_dir_all(&pl);
+    }
+}

@@ -9,10 +9,40 @@ use std::path::Path;
 
 pub use midterm_contract::spec::{parse_angle, Angle};
 
+/// The largest fixture or robot file read, in bytes (1 MiB).
+pub const MAX_FIXTURE: u64 = 1 << 20;
+
+/// Text from `input`, refused past `max` bytes — counted while reading, so a device or a
+/// pipe that never ends (`/dev/zero`) is refused as soon as it passes the cap — or when it
+/// is not UTF-8. The error says which, never the content.
+pub fn read_text(input: impl std::io::Read, max: u64) -> std::result::Result<String, String> {
+    use std::io::Read as _;
+    let mut bytes = Vec::new();
+    input.take(max + 1).read_to_end(&mut bytes).map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > max {
+        return Err(format!("longer than {}", size(max)));
+    }
+    String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()))
+}
+
+/// The text of the file at `path`, by [`read_text`].
+pub fn read_file(path: &Path, max: u64) -> std::result::Result<String, String> {
+    read_text(std::fs::File::open(path).map_err(|e| e.to_string())?, max)
+}
+
+/// `1 MiB`, `16 MiB`, `4 kiB`.
+fn size(bytes: u64) -> String {
+    if bytes >= 1 << 20 {
+        format!("{} MiB", bytes >> 20)
+    } else {
+        format!("{} kiB", bytes >> 10)
+    }
+}
+
 /// Reads and parses a TOML fixture.
 pub fn read_toml<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T> {
     let what = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| OracleError::Parse { what: what.clone(), why: e.to_string() })?;
+    let text = read_file(path, MAX_FIXTURE).map_err(|why| OracleError::Parse { what: what.clone(), why })?;
     parse_toml(&what, &text)
 }
 
@@ -105,7 +135,7 @@ impl Source<'_> {
             Source::Folder(dir) => {
                 let path = dir.join(name);
                 let what = path.display().to_string();
-                let text = std::fs::read_to_string(&path).map_err(|e| OracleError::Parse { what: what.clone(), why: e.to_string() })?;
+                let text = read_file(&path, MAX_FIXTURE).map_err(|why| OracleError::Parse { what: what.clone(), why })?;
                 Ok((what, text))
             }
         }

@@ -99,11 +99,8 @@ impl AnswerFile {
     /// Reads and parses an answer file.
     pub fn read(path: &std::path::Path) -> Result<AnswerFile, AnswerError> {
         let what = path.display().to_string();
-        let meta = std::fs::metadata(path).map_err(|e| AnswerError::File { file: what.clone(), why: e.to_string() })?;
-        if meta.len() > 4 << 20 {
-            return Err(AnswerError::File { file: what, why: format!("{} bytes: an answer file is at most 4 MiB", meta.len()) });
-        }
-        let text = std::fs::read_to_string(path).map_err(|e| AnswerError::File { file: what.clone(), why: e.to_string() })?;
+        // Counted while reading: a device or a pipe cannot make it read for ever.
+        let text = oracle::exam::fixture::read_file(path, 4 << 20).map_err(|why| AnswerError::File { file: what.clone(), why: format!("{why}: an answer file is at most 4 MiB") })?;
         AnswerFile::parse(&what, &text)
     }
 }

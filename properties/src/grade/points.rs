@@ -97,7 +97,7 @@ impl Points {
     /// Reads and parses ([`Points::parse`]) the points file at `path`; an unreadable file is
     /// [`HarnessError::Points`] too.
     pub fn read(path: &Path) -> Result<Points, HarnessError> {
-        let text = std::fs::read_to_string(path).map_err(|e| HarnessError::Points { file: path.display().to_string(), why: e.to_string() })?;
+        let text = oracle::exam::fixture::read_file(path, oracle::exam::fixture::MAX_FIXTURE).map_err(|why| HarnessError::Points { file: path.display().to_string(), why })?;
         Points::parse(&path.display().to_string(), &text)
     }
 
