@@ -68,7 +68,7 @@ pub(crate) fn seconds(option: &str, value: f64) -> Result<Duration, String> {
     if value > 0.0 && value.is_finite() && value <= 1e6 {
         Ok(Duration::from_secs_f64(value))
     } else {
-        Err(format!("{option} must be a number of seconds in (0, 1e6], got {value}"))
+        Err(format!("{option} must be a number of seconds in (0, 1e6], got {}", oracle::error::short(value)))
     }
 }
 

@@ -571,3 +571,15 @@ fn endless_inputs_are_refused_at_their_cap() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("cannot read stdin: longer than 16 MiB"), "{err}");
 }
+
+/// A points file with a wrong type is one line: the position, the reason and the key,
+/// not a quote of the file.
+#[test]
+fn a_points_file_error_gives_the_position_the_reason_and_the_key() {
+    let points = fixture("[checks.pg_matches_oracle]\npoints = \"five\"\n");
+    let out = midterm(&["grade", "--points", points.0.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("line 2, column 10") && err.contains("expected f64") && err.contains("checks.pg_matches_oracle.points") && !err.contains("five"), "{err}");
+}

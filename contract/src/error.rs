@@ -119,8 +119,8 @@ pub fn exponent_notation(x: f64) -> bool {
 }
 
 /// `x` as written by a user: `0.5`, `2000`, `1e10`, `-1e-5` (exponent notation as in
-/// [`exponent_notation`]).
-fn short(x: f64) -> String {
+/// [`exponent_notation`]): never 300 digits for a number given as `1e300`.
+pub fn short(x: f64) -> String {
     if exponent_notation(x) { format!("{x:e}") } else { format!("{x}") }
 }
 

@@ -489,3 +489,12 @@ proptest::proptest! {
         let _ = properties::answers::deliverables::balancing(&f, &ctx, &mut sampler);
     }
 }
+
+/// A huge exponent is named as it was written, not in 309 digits.
+#[test]
+fn an_absurd_exponent_is_written_as_given() {
+    let mut f = official();
+    f.ex2.g = Some(strings(&["m1^1e308*g0*l2", "a4*g0*cos(q1)*sin(q2)"]));
+    let message = fails_with(&f, "ex2_answer_g", &["to the power 1e308"]);
+    assert!(message.len() < 300, "{message}");
+}

@@ -248,6 +248,10 @@ fn seed_hint(results: &Value, record: &Value) -> String {
     let seed = results["extra_data"]["seed"].as_u64().or_else(|| record["seed"].as_u64());
     let Some(seed) = seed else { return String::new() };
     let from = results["extra_data"]["seed_from"].as_str().map(|id| format!(", from the student id <code>{}</code>", escape(id))).unwrap_or_default();
+    // An answer file is checked by `answers check`, which takes the seed from MIDTERM_SEED only.
+    if record["language"] == "answers" {
+        return format!("<p>Seed <code>{seed}</code>{from}: every run with this seed draws the same points. Check the file again with <code>MIDTERM_SEED={seed} midterm answers check FILE</code>.</p>\n");
+    }
     let again = results["extra_data"]["seed_from"].as_str().map(|id| format!(" (or <code>--seed-from {}</code>)", escape(&format!("{id:?}")))).unwrap_or_default();
     format!(
         "<p>Seed <code>{seed}</code>{from}: every run with this seed draws the same cases. Re-run them with <code>MIDTERM_SEED={seed} midterm grade --cmd …</code>{again}.</p>\n"

@@ -171,10 +171,20 @@ impl GradingSettings {
 /// The harness version a result depends on.
 const HARNESS_VERSION: &str = env!("CARGO_PKG_VERSION");
 
-/// The harness's workspace, where the CLI was built from (its `contract/` is what Rust
-/// hand-ins are built against).
+/// The harness's workspace, whose `contract/` Rust hand-ins are built against and whose
+/// sources a bundle ships: the checkout that holds this binary (`target/<profile>/midterm`,
+/// so a copied or moved checkout uses its own sources), else the folder it was built in.
 pub(crate) fn harness_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+    let compiled = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let exe = std::env::current_exe().and_then(|p| p.canonicalize()).unwrap_or_default();
+    harness_root_from(&exe, &compiled)
+}
+
+/// The first folder above `exe` (at most four up) that is a harness checkout, else
+/// `compiled`.
+fn harness_root_from(exe: &Path, compiled: &Path) -> PathBuf {
+    let is_harness = |dir: &Path| dir.join("contract/Cargo.toml").is_file() && dir.join("properties/Cargo.toml").is_file() && dir.join("Cargo.lock").is_file();
+    exe.ancestors().skip(1).take(4).find(|dir| is_harness(dir)).map_or_else(|| compiled.to_path_buf(), Path::to_path_buf)
 }
 
 fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
@@ -608,5 +618,24 @@ impl Grader {
             notes: vec![why.to_string()],
             settings: self.settings.clone(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_moved_checkout_uses_its_own_sources() {
+        let root = std::env::temp_dir().join(format!("midterm-moved-checkout-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        for file in ["contract/Cargo.toml", "properties/Cargo.toml", "Cargo.lock", "target/release/midterm"] {
+            std::fs::create_dir_all(root.join(file).parent().unwrap()).unwrap();
+            std::fs::write(root.join(file), "").unwrap();
+        }
+        let elsewhere = Path::new("/where/it/was/built");
+        assert_eq!(harness_root_from(&root.join("target/release/midterm"), elsewhere), root);
+        assert_eq!(harness_root_from(Path::new("/usr/local/bin/midterm"), elsewhere), elsewhere);
+        let _ = std::fs::remove_dir_all(&root);
     }
 }

@@ -31,6 +31,8 @@ fn answer_files_are_hand_ins_of_a_class() {
     // The class pages show an answer file's feedback like a program's.
     let page = std::fs::read_to_string(out.join("students/bob/feedback.html")).unwrap();
     assert!(page.contains("ex2_answer_g") && page.contains("should be a term in sin q1 cos q2"), "{page}");
+    // Its re-run hint is the command that checks an answer file, which takes no --cmd.
+    assert!(page.contains("midterm answers check FILE") && !page.contains("grade --cmd"), "{page}");
     assert!(out.join("summary.html").is_file());
 }
 

@@ -280,11 +280,12 @@ fn invalid_class_options_are_errors_naming_the_option() {
     let (class, out) = (dir.join("in"), dir.join("out"));
     std::fs::create_dir_all(&class).unwrap();
     common::python(&class, "alice");
-    for (option, value) in [("--handin-budget", "nan"), ("--handin-budget", "-1"), ("--timeout", "0"), ("--jobs", "0")] {
+    for (option, value) in [("--handin-budget", "nan"), ("--handin-budget", "-1"), ("--handin-budget", "1e300"), ("--timeout", "0"), ("--jobs", "0")] {
         let output = run(&["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), &format!("{option}={value}")], &[]);
         let err = String::from_utf8_lossy(&output.stderr);
         assert_eq!(output.status.code(), Some(2), "{option} {value}: {err}");
         assert!(err.contains(option.trim_start_matches('-')) && !err.contains("panicked"), "{option} {value}: {err}");
+        assert!(err.len() < 300, "{option} {value}: a number is written as given, not in 300 digits: {err}");
         assert!(!out.join("students/alice/results.json").exists(), "{option} {value}: nothing is graded");
     }
 }

@@ -222,7 +222,7 @@ impl Expr {
                         }
                         Some(n) => {
                             if a.re < 0.0 {
-                                return Err(bad(l, &format!("is negative ({:.6}) and raised to the non-integer power {n}", a.re)));
+                                return Err(bad(l, &format!("is negative ({:.6}) and raised to the non-integer power {}", a.re, oracle::error::short(n))));
                             }
                             a.powf(n)
                         }

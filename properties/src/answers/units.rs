@@ -225,10 +225,10 @@ fn power(e: &Expr, base: Dim, exponent: &Expr, src: &str, exp_dim: Dim) -> Resul
     };
     let scaled: Vec<f64> = u.0.iter().map(|k| *k as f64 * n).collect();
     if scaled.iter().any(|x| (x - x.round()).abs() > 1e-9) {
-        return Err(err(format!("`{}` has fractional units ({u} to the power {n})", e.text(src))));
+        return Err(err(format!("`{}` has fractional units ({u} to the power {})", e.text(src), oracle::error::short(n))));
     }
     if scaled.iter().any(|x| x.abs() > 100.0) {
-        return Err(err(format!("`{}` has absurd units ({u} to the power {n}: an exponent beyond 100)", e.text(src))));
+        return Err(err(format!("`{}` has absurd units ({u} to the power {}: an exponent beyond 100)", e.text(src), oracle::error::short(n))));
     }
     let v = Unit([scaled[0].round() as i8, scaled[1].round() as i8, scaled[2].round() as i8]);
     Ok(if free_s { Dim::AnyS(v) } else { Dim::Of(v) })

@@ -69,7 +69,11 @@ impl Points {
     /// and a total that overflows.
     pub fn parse(what: &str, text: &str) -> Result<Points, HarnessError> {
         let error = |why: String| HarnessError::Points { file: what.to_string(), why };
-        let file: File = toml::from_str(text).map_err(|e| error(e.to_string()))?;
+        // One line: the position and the reason, never the file's content.
+        let file: File = oracle::exam::fixture::parse_toml(what, text).map_err(|e| error(match e {
+            oracle::OracleError::Parse { why, .. } => why,
+            other => other.to_string(),
+        }))?;
         let checks = super::registry();
         // The code checks, and the deliverables of an answer file (`crate::answers`).
         let mut names: Vec<&str> = checks.iter().map(|c| c.name).collect();
