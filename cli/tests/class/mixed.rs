@@ -437,3 +437,97 @@ fn a_broken_toolchain_or_profile_is_the_runs_error() {
     assert_eq!(output.status.code(), Some(2), "{err}");
     assert!(err.contains("the warm runner does not build") && err.contains("nonexistent"), "{err}");
 }
+
+/// A class of 30 mixing honest hand-ins with every hostile entry of one-hand-in-one-grade: a
+/// hand-in with a dangling link, a FIFO, a `grades.csv.py`, an id claimed twice, two ids that
+/// are one up to case, a stray file, an empty folder, and two Rust crates whose ids differ
+/// only by case and punctuation (`Gus-1`, `gus_1`), one with a `grade!` call over several
+/// lines, one grading a type brought in by `use`. The class is graded to a complete
+/// gradebook (exit 0); each honest hand-in gets exactly the verdicts it gets in a class of
+/// honest hand-ins only; each other entry its own outcome with its reason. Changing the
+/// points file then regrades every hand-in and reports the changes in `regrade.csv`.
+#[test]
+#[cfg(all(unix, feature = "slow-tests"))]
+fn a_class_of_30_gets_one_grade_per_hand_in() {
+    let _builds = common::rust_builds();
+    let dir = scratch("thirty");
+    let (class, alone, out, alone_out) = (dir.join("in"), dir.join("alone"), dir.join("out"), dir.join("alone-out"));
+    for c in [&class, &alone] {
+        std::fs::create_dir_all(c).unwrap();
+    }
+    let mut honest: Vec<String> = Vec::new();
+    let both = |f: &dyn Fn(&Path)| {
+        f(&class);
+        f(&alone);
+    };
+    for i in 1..=18 {
+        let id = format!("p{i:02}");
+        both(&|c| common::python(c, &id));
+        honest.push(id);
+    }
+    both(&|c| {
+        std::fs::copy(common::workspace().join("example-submission/python/complete.py"), c.join("bob.py")).unwrap();
+    });
+    honest.push("bob".into());
+    both(&|c| common::python(c, "grades.csv"));
+    honest.push("grades.csv".into());
+    // A hand-in with a dangling link (a .venv): graded, the link left out with a note.
+    both(&|c| {
+        std::fs::create_dir_all(c.join("linky")).unwrap();
+        std::fs::copy(common::workspace().join("example-submission/python/student.py"), c.join("linky/main.py")).unwrap();
+        std::os::unix::fs::symlink(c.join("linky/nowhere"), c.join("linky/.venv")).unwrap();
+    });
+    honest.push("linky".into());
+    // Two Rust crates, ids one punctuation apart: a multi-line grade! call, and a use.
+    both(&|c| {
+        common::rust_crate(c, "Gus-1", |lib| lib);
+        std::fs::write(c.join("Gus-1/tests/grade.rs"), "properties::grade!(\n    example_submission::MySolution,\n    only: [\n        Redundancy,\n        EnergyDecrease,\n    ],\n);\n").unwrap();
+        common::rust_crate(c, "gus_1", |lib| lib);
+        std::fs::write(c.join("gus_1/tests/grade.rs"), "use example_submission::MySolution;\n\nproperties::grade!(MySolution, only: [Redundancy, EnergyDecrease]);\n").unwrap();
+    });
+    honest.extend(["Gus-1".to_string(), "gus_1".to_string()]);
+    // The entries that are no hand-in of their own.
+    common::python(&class, "victim");
+    common::manifest(&class, "impostor", "exit 0", None);
+    std::fs::write(class.join("impostor/submission.toml"), "command = \"exit 0\"\nstudent_id = \"victim\"\n").unwrap();
+    common::python(&class, "Dup");
+    common::python(&class, "dup");
+    let fifo = std::ffi::CString::new(class.join("pipe").to_str().unwrap()).unwrap();
+    // SAFETY: mkfifo(3) with a NUL-terminated path.
+    assert_eq!(unsafe { libc::mkfifo(fifo.as_ptr(), 0o600) }, 0);
+    std::fs::write(class.join("README.txt"), "").unwrap();
+    std::fs::create_dir_all(class.join("empty")).unwrap();
+    let refused = ["victim.py", "impostor", "Dup.py", "dup.py", "pipe", "README.txt", "empty"];
+    assert_eq!(std::fs::read_dir(&class).unwrap().count(), 30);
+
+    let build = common::rust_build_args();
+    let args: Vec<&str> = build.iter().map(String::as_str).collect();
+    let table = ok(&grade_class(&class, &out, &args));
+    ok(&grade_class(&alone, &alone_out, &args));
+    let rows = grades(&out);
+    assert_eq!(rows.len(), 30, "{table}");
+    for id in &honest {
+        let (with, without) = (json(&common::student(&out, id).join("results.json")), json(&common::student(&alone_out, id).join("results.json")));
+        let verdicts = |r: &Value| r["tests"].as_array().unwrap().iter().map(|t| (t["name"].clone(), t["score"].clone(), t["extra_data"]["status"].clone())).collect::<Vec<_>>();
+        assert_eq!(verdicts(&with), verdicts(&without), "{id} in the class of 30");
+    }
+    let row = |id: &str| rows.iter().find(|r| r.0 == id).unwrap_or_else(|| panic!("no row {id}:\n{table}")).clone();
+    for id in refused {
+        assert_eq!(row(id).1, "invalid hand-in", "{id}:\n{table}");
+    }
+    assert_eq!((row("Gus-1").1.as_str(), row("Gus-1").2), ("graded", 35.0), "{table}");
+    assert_eq!((row("gus_1").1.as_str(), row("gus_1").2), ("graded", 35.0), "{table}");
+    assert!(json(&common::student(&out, "linky").join("record.json"))["notes"].to_string().contains(".venv: not copied (a symbolic link)"));
+
+    // Another points file: every hand-in graded again, the changes in regrade.csv.
+    let points = dir.join("reweight.toml");
+    std::fs::write(&points, "[checks.pg_realises_primary_task]\npoints = 10\n").unwrap();
+    let mut again = args.clone();
+    again.extend(["--points", points.to_str().unwrap()]);
+    let table = ok(&grade_class(&class, &out, &again));
+    let rows = grades(&out);
+    assert!(rows.iter().all(|r| r.1 != "cached"), "{table}");
+    let regrade = std::fs::read_to_string(out.join("regrade.csv")).unwrap();
+    assert!(regrade.lines().any(|l| l.starts_with("p01,graded,18,graded,26,84")), "{regrade}");
+    assert!(table.contains("settings changed since the earlier grading: points"), "{table}");
+}
