@@ -99,11 +99,19 @@ pub use oracle;
 /// [`contract::selection::Selection`], which answers "not implemented" for the others) and
 /// is `Send + Sync + 'static`; the expression is evaluated once per test. The checks of
 /// contracts not selected generate no test at all. A name that is not a contract is a
-/// compile error that lists the contracts. Use it once per test file.
+/// compile error that lists the contracts; so is an empty `only: []` or `checks: []`, which
+/// would grade nothing. Use it once per test file.
 #[macro_export]
 macro_rules! grade {
     ($submission:expr) => {
         $crate::grade!($submission, only: [Redundancy, Dynamics, Ex2Model, EnergyDecrease]);
+    };
+    // An empty list would generate no test at all, and `cargo test` would pass.
+    ($submission:expr, only: [$(,)?] $(, checks: [$($check:ident),* $(,)?])?) => {
+        ::core::compile_error!("grade!: `only: []` grades nothing; name the contracts the crate implements, e.g. `only: [Redundancy]`");
+    };
+    ($submission:expr, only: [$($contract:ident),* $(,)?], checks: [$(,)?]) => {
+        ::core::compile_error!("grade!: `checks: []` grades nothing; leave `checks:` out to be graded on every check of the contracts");
     };
     ($submission:expr, only: [$($contract:ident),* $(,)?]) => {
         $crate::__grade_select!(($submission) [$($contract)*] [Unselected Unselected Unselected Unselected] $($contract)*);

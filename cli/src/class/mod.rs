@@ -450,6 +450,11 @@ impl Grader {
         let results = dir.join("grade-results.json");
         let _ = std::fs::remove_file(&results);
         let report_txt = std::fs::File::create(dir.join("report.txt")).map_err(|e| format!("cannot write {}: {e}", dir.join("report.txt").display()))?;
+        {
+            use std::io::Write as _;
+            let s = &self.settings;
+            let _ = writeln!(&report_txt, "graded with: harness {}, points {} (hash {}), case scale {}, tolerance factor {}, timeout {} s, hand-in budget {} s, sandbox: {}\n", s.harness, s.points, s.points_hash, s.case_scale, s.tolerance, s.timeout, s.handin_budget, self.layers().join(", "));
+        }
         let mut child = std::process::Command::new(std::env::current_exe().map_err(|e| format!("cannot find midterm itself: {e}"))?);
         child.args(["grade", "--cmd", command]).arg(format!("--seed-from={}", handin.id)).args(["--timeout", &self.options.timeout.to_string()]).arg("--results").arg(&results).arg("--figures").arg(dir.join("figures"));
         if let Some(points) = &self.options.points {

@@ -321,6 +321,8 @@ fn a_regrade_with_other_settings_grades_again_and_reports_the_changes() {
     assert!(record["settings"]["points"].as_str().unwrap().ends_with("reweight.toml"), "{record}");
     let results = json(&common::student(&out, "alice").join("results.json"));
     assert_eq!(results["extra_data"]["settings"]["case_scale"], 0.2, "{}", results["extra_data"]);
+    let report = std::fs::read_to_string(common::student(&out, "alice").join("report.txt")).unwrap();
+    assert!(report.starts_with("graded with: harness") && report.contains("reweight.toml") && report.contains("case scale 0.2"), "{}", &report[..200.min(report.len())]);
 
     // Another case scale regrades too.
     let output = run(&["grade-class", class.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "2", "--timeout", "2", "--handin-budget", "120", "--points", points.to_str().unwrap()], &[("MIDTERM_CASE_SCALE", "0.3")]);
